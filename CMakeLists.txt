@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(pomnet VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(POMNET_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(POMNET_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(POMNET_BUILD_TESTS "Build the tests" ON)
+option(POMNET_BUILD_BENCH "Build the benchmarks" ON)
+# Where the shared reference data (pom-reference/, seed/) lives; tests skip
+# with a message when it is absent.
+set(POMNET_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared reference data")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
+include(PomnetWarnings)
+include(PomnetIdl)
+include(GNUInstallDirs)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d)
+find_package(Protobuf REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(spdlog REQUIRED)
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(fusion-server)
+add_subdirectory(edge-camera)
+add_subdirectory(edge-uwb)
+add_subdirectory(tools)
+add_subdirectory(deploy)
+
+if(POMNET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(POMNET_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

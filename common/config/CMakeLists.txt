@@ -1,0 +1,1 @@
+# pomnet::config — filled in by its issue

@@ -1,0 +1,1 @@
+# pomnet::dds — filled in by its issue

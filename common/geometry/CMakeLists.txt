@@ -1,0 +1,1 @@
+# pomnet::geometry — filled in by its issue

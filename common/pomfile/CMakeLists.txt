@@ -1,0 +1,1 @@
+# pomnet::pomfile — filled in by its issue

@@ -1,0 +1,1 @@
+# pomnet::rle — filled in by its issue

@@ -1,0 +1,15 @@
+add_library(pomnet_tool_headers INTERFACE)
+target_include_directories(pomnet_tool_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# One library per subcommand, listed in include/pomnet/tools/command_list.inc.
+set(POMNET_COMMANDS demo pom import sim eval)
+foreach(cmd IN LISTS POMNET_COMMANDS)
+  add_subdirectory(${cmd})
+endforeach()
+
+add_executable(pomnet main.cpp)
+foreach(cmd IN LISTS POMNET_COMMANDS)
+  target_link_libraries(pomnet PRIVATE pomnet_tool_${cmd})
+endforeach()
+target_link_libraries(pomnet PRIVATE pomnet_tool_headers pomnet_warnings)
+install(TARGETS pomnet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,2 @@
+add_library(pomnet_tool_sim STATIC sim_command.cpp)
+target_link_libraries(pomnet_tool_sim PUBLIC pomnet_tool_headers PRIVATE pomnet_warnings)
