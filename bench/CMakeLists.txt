@@ -1,1 +1,5 @@
-# benchmarks
+# Benchmark programs: each prints its own figures (see the issues for targets).
+find_package(benchmark REQUIRED)
+add_subdirectory(rle)
+add_subdirectory(pom)
+add_subdirectory(sim)

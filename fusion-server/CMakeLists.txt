@@ -1,1 +1,1 @@
-# fusion-server
+add_subdirectory(pom)

@@ -1,0 +1,1 @@
+# pomnet::pom — the POM solver
