@@ -1,0 +1,50 @@
+#include "pomnet/dds/qos.hpp"
+
+namespace pomnet::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+template <typename Qos>
+void apply(Qos& q, QosClass c, int depth) {
+  switch (c) {
+    case QosClass::kSensorStream:
+      q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      break;
+    case QosClass::kResult:
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      break;
+    case QosClass::kStatus:
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      break;
+  }
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = depth;
+  // Samples carry unbounded sequences (masks, maps): let the history grow its
+  // buffers instead of preallocating the worst case.
+  q.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+}  // namespace
+
+fdds::DataWriterQos default_writer_qos(QosClass c, int depth) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  apply(q, c, depth);
+  // Never block the producer: a reliable writer whose history is full drops
+  // its oldest sample (keep-last) rather than waiting long on slow readers.
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 100'000'000);
+  return q;
+}
+
+fdds::DataReaderQos default_reader_qos(QosClass c, int depth) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  apply(q, c, depth);
+  return q;
+}
+
+}  // namespace pomnet::dds
