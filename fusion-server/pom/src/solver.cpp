@@ -1,0 +1,569 @@
+#include "pomnet/pom/solver.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "kernels.hpp"
+
+namespace pomnet::pom {
+
+const char* solver_kind_name(SolverKind kind) { return kind == SolverKind::naive ? "naive" : "fast"; }
+
+Result<SolverKind> parse_solver_kind(std::string_view name) {
+  if (name == "naive") return SolverKind::naive;
+  if (name == "fast") return SolverKind::fast;
+  return Status::error("unknown solver '" + std::string(name) + "' (naive or fast)");
+}
+
+// ---------------------------------------------------------------------------
+// A small pool: run(n, fn) calls fn(i) for i in [0, n) on the caller and the
+// workers, and returns when every call is done. Nothing allocated per run.
+class Solver::Pool {
+ public:
+  explicit Pool(int threads) {
+    for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { loop(); });
+  }
+  ~Pool() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : workers_) t.join();
+  }
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+
+  template <typename F>
+  void run(int n, F& f) {
+    if (workers_.empty() || n <= 1) {
+      for (int i = 0; i < n; ++i) f(i);
+      return;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      ctx_ = &f;
+      call_ = [](void* ctx, int i) { (*static_cast<F*>(ctx))(i); };
+      n_ = n;
+      next_.store(0);
+      finished_ = 0;
+      ++generation_;
+    }
+    wake_.notify_all();
+    work();
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [&] { return finished_ == static_cast<int>(workers_.size()); });
+  }
+
+ private:
+  void work() {
+    for (int i = next_.fetch_add(1); i < n_; i = next_.fetch_add(1)) call_(ctx_, i);
+  }
+  void loop() {
+    unsigned long seen = 0;
+    while (true) {
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      work();
+      {
+        std::lock_guard lock(mutex_);
+        ++finished_;
+      }
+      done_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable done_;
+  bool stop_ = false;
+  unsigned long generation_ = 0;
+  int finished_ = 0;
+  void* ctx_ = nullptr;
+  void (*call_)(void*, int) = nullptr;
+  int n_ = 0;
+  std::atomic<int> next_{0};
+};
+
+namespace {
+
+// One cell's log ratio log phi(D1/A1) - log phi(D0/A0) in camera c (POM-MATH
+// step 3); A, D the whole-image terms, I, J the rectangle sums of N and N*B.
+inline double cell_log_ratio(double A, double D, double I, double J, double a, double inv_2s2) {
+  const double lambda = 1 - 1 / a;
+  const double a1 = A + I;
+  const double d1 = D + I - 2 * J;
+  const double a0 = A + lambda * I;
+  const double d0 = D + lambda * (I - 2 * J);
+  const double x1 = d1 / a1;
+  const double x0 = d0 / a0;
+  return (x0 * x0 - x1 * x1) * inv_2s2;
+}
+
+// --------------------------------------------------------------------------
+// naive: the original program's computation, literally.
+class NaiveSolver final : public Solver {
+ public:
+  NaiveSolver(Geometry g, Params p, SolverOptions o) : Solver(std::move(g), p, o) {
+    const std::size_t wh = static_cast<std::size_t>(geometry_.view_width) * geometry_.view_height;
+    const std::size_t ii = static_cast<std::size_t>(geometry_.view_width + 1) * (geometry_.view_height + 1);
+    cams_.resize(static_cast<std::size_t>(geometry_.nb_cameras()));
+    for (auto& c : cams_) {
+      c.neg.resize(wh);
+      c.ii_neg.resize(ii);
+      c.ii_neg_view.resize(ii);
+    }
+  }
+
+ private:
+  struct Camera {
+    std::vector<double> neg, ii_neg, ii_neg_view;
+    std::vector<double> view;
+    double ones = 0;
+  };
+
+  void begin_frame(int camera, const float* values) override {
+    const std::size_t wh = static_cast<std::size_t>(geometry_.view_width) * geometry_.view_height;
+    Camera& cam = cams_[static_cast<std::size_t>(camera)];
+    cam.view.assign(values, values + wh);
+    double ones = 0;
+    for (std::size_t i = 0; i < wh; ++i) ones += cam.view[i];
+    cam.ones = ones;
+  }
+
+  void camera_log_ratio(int camera, std::span<const double> absence, std::span<double> ratio) override {
+    Camera& cam = cams_[static_cast<std::size_t>(camera)];
+    const double* view = cam.view.data();
+    const auto& rects = geometry_.rectangles[static_cast<std::size_t>(camera)];
+    const int w = geometry_.view_width;
+    const int h = geometry_.view_height;
+    // Step 1: N = prod of a_k over the rectangles of the cells not ignored.
+    std::fill(cam.neg.begin(), cam.neg.end(), 1.0);
+    for (int k = 0; k < geometry_.nb_cells; ++k) {
+      const PomRect& r = rects[static_cast<std::size_t>(k)];
+      const double a = absence[static_cast<std::size_t>(k)];
+      if (!r.visible() || !(a <= params_.proba_ignored)) continue;
+      for (int y = r.ymin; y <= r.ymax; ++y) {
+        double* row = cam.neg.data() + static_cast<std::size_t>(y) * w;
+        for (int x = r.xmin; x <= r.xmax; ++x) row[x] *= a;
+      }
+    }
+    // Integral images of N and N*B; S = sum N, sum N*B.
+    const int w1 = w + 1;
+    double* ii = cam.ii_neg.data();
+    double* iiv = cam.ii_neg_view.data();
+    std::fill(ii, ii + w1, 0.0);
+    std::fill(iiv, iiv + w1, 0.0);
+    double s = 0, snb = 0;
+    for (int y = 0; y < h; ++y) {
+      const double* row = cam.neg.data() + static_cast<std::size_t>(y) * w;
+      const double* b = view + static_cast<std::size_t>(y) * w;
+      double* cur = ii + static_cast<std::size_t>(y + 1) * w1;
+      double* curv = iiv + static_cast<std::size_t>(y + 1) * w1;
+      const double* up = cur - w1;
+      const double* upv = curv - w1;
+      double line = 0, linev = 0;
+      cur[0] = 0;
+      curv[0] = 0;
+      for (int x = 0; x < w; ++x) {
+        line += row[x];
+        linev += row[x] * b[x];
+        cur[x + 1] = up[x + 1] + line;
+        curv[x + 1] = upv[x + 1] + linev;
+      }
+      s += line;
+      snb += linev;
+    }
+    // Step 2.
+    const double area = static_cast<double>(w) * h * (1 + params_.unexplained) - s;
+    const double diff = area + (2 * snb - cam.ones);
+    const double inv_2s2 = 1 / (2 * params_.sigma2);
+    auto box = [&](const double* img, const PomRect& r) {
+      const std::size_t y0 = static_cast<std::size_t>(r.ymin) * w1;
+      const std::size_t y1 = static_cast<std::size_t>(r.ymax + 1) * w1;
+      return img[y1 + r.xmax + 1] - img[y1 + r.xmin] - img[y0 + r.xmax + 1] + img[y0 + r.xmin];
+    };
+    // Step 3.
+    for (int k = 0; k < geometry_.nb_cells; ++k) {
+      const PomRect& r = rects[static_cast<std::size_t>(k)];
+      if (!r.visible()) continue;
+      ratio[static_cast<std::size_t>(k)] = cell_log_ratio(area, diff, box(ii, r), box(iiv, r),
+                                                          absence[static_cast<std::size_t>(k)], inv_2s2);
+    }
+  }
+
+  std::vector<Camera> cams_;
+};
+
+// --------------------------------------------------------------------------
+// fast: one row sweep per camera-iteration (see solver.hpp).
+class FastSolver final : public Solver {
+ public:
+  FastSolver(Geometry g, Params p, SolverOptions o) : Solver(std::move(g), p, o) {
+    const detail::Kernels* simd = options_.allow_simd ? detail::avx2_kernels() : nullptr;
+    kernels_ = simd ? simd : &detail::scalar_kernels();
+    simd_ = simd != nullptr;
+    const int w = geometry_.view_width;
+    const int h = geometry_.view_height;
+    // Vector spans are whole groups of 8 pixels; rows are padded to match.
+    stride_ = simd_ ? (w + 7) / 8 * 8 : w;
+    log_a_.resize(static_cast<std::size_t>(geometry_.nb_cells));
+    active_.resize(static_cast<std::size_t>(geometry_.nb_cells));
+    cams_.resize(static_cast<std::size_t>(geometry_.nb_cameras()));
+    std::vector<int> cover(static_cast<std::size_t>(w) + 1);
+    std::vector<int> count(static_cast<std::size_t>(w));
+    for (int c = 0; c < geometry_.nb_cameras(); ++c) {
+      Camera& cam = cams_[static_cast<std::size_t>(c)];
+      const auto& rects = geometry_.rectangles[static_cast<std::size_t>(c)];
+      for (int k = 0; k < geometry_.nb_cells; ++k) {
+        if (rects[static_cast<std::size_t>(k)].visible()) {
+          cam.cells.push_back(k);
+          cam.rects.push_back(rects[static_cast<std::size_t>(k)]);
+        }
+      }
+      const int n = static_cast<int>(cam.cells.size());
+      // Rectangles starting at row y (ymin == y) and ending there (ymax + 1 == y).
+      auto bucket = [&](std::vector<int>& off, std::vector<int>& idx, auto row_of) {
+        off.assign(static_cast<std::size_t>(h) + 2, 0);
+        for (int i = 0; i < n; ++i) ++off[static_cast<std::size_t>(row_of(cam.rects[static_cast<std::size_t>(i)])) + 1];
+        for (int y = 0; y <= h; ++y) off[static_cast<std::size_t>(y) + 1] += off[static_cast<std::size_t>(y)];
+        idx.resize(static_cast<std::size_t>(n));
+        std::vector<int> fill(off.begin(), off.end() - 1);
+        for (int i = 0; i < n; ++i) {
+          idx[static_cast<std::size_t>(fill[static_cast<std::size_t>(row_of(cam.rects[static_cast<std::size_t>(i)]))]++)] = i;
+        }
+      };
+      bucket(cam.start_off, cam.start_idx, [](const PomRect& r) { return r.ymin; });
+      bucket(cam.end_off, cam.end_idx, [](const PomRect& r) { return r.ymax + 1; });
+      // Covered spans per row (rounded out to groups of 8 for the vector kernel).
+      const int group = simd_ ? 8 : 1;
+      std::fill(count.begin(), count.end(), 0);
+      cam.span_off.assign(static_cast<std::size_t>(h) + 1, 0);
+      long processed = 0;
+      for (int y = 0; y < h; ++y) {
+        for (int i = cam.start_off[static_cast<std::size_t>(y)]; i < cam.start_off[static_cast<std::size_t>(y) + 1]; ++i) {
+          const PomRect& r = cam.rects[static_cast<std::size_t>(cam.start_idx[static_cast<std::size_t>(i)])];
+          for (int x = r.xmin; x <= r.xmax; ++x) ++count[static_cast<std::size_t>(x)];
+        }
+        for (int i = cam.end_off[static_cast<std::size_t>(y)]; i < cam.end_off[static_cast<std::size_t>(y) + 1]; ++i) {
+          const PomRect& r = cam.rects[static_cast<std::size_t>(cam.end_idx[static_cast<std::size_t>(i)])];
+          for (int x = r.xmin; x <= r.xmax; ++x) --count[static_cast<std::size_t>(x)];
+        }
+        int x = 0;
+        while (x < w) {
+          if (count[static_cast<std::size_t>(x)] == 0) {
+            ++x;
+            continue;
+          }
+          int x0 = x / group * group;
+          while (x < w && count[static_cast<std::size_t>(x)] > 0) ++x;
+          int x1 = (x + group - 1) / group * group;
+          if (!cam.spans.empty() && cam.span_off[static_cast<std::size_t>(y)] < static_cast<int>(cam.spans.size()) &&
+              cam.spans.back().second >= x0) {
+            x0 = cam.spans.back().first;  // merge with the previous span of this row
+            processed -= std::min(cam.spans.back().second, w) - cam.spans.back().first;
+            cam.spans.pop_back();
+          }
+          cam.spans.emplace_back(x0, x1);
+          processed += std::min(x1, w) - x0;
+          x = std::max(x, x1);
+        }
+        cam.span_off[static_cast<std::size_t>(y) + 1] = static_cast<int>(cam.spans.size());
+      }
+      cam.uncovered = static_cast<double>(static_cast<long>(w) * h - processed);
+      cam.view.assign(static_cast<std::size_t>(stride_) * h, 0.0f);
+      cam.col.assign(static_cast<std::size_t>(stride_), 0.0);
+      cam.pn.assign(static_cast<std::size_t>(stride_), 0.0);
+      cam.pnb.assign(static_cast<std::size_t>(stride_), 0.0);
+      cam.sum_n.assign(static_cast<std::size_t>(n), 0.0);
+      cam.sum_nb.assign(static_cast<std::size_t>(n), 0.0);
+    }
+  }
+
+ private:
+  struct Camera {
+    std::vector<int> cells;                       // visible cells
+    std::vector<PomRect> rects;                   // their rectangles
+    std::vector<int> start_off, start_idx;        // by ymin
+    std::vector<int> end_off, end_idx;            // by ymax + 1
+    std::vector<int> span_off;                    // per row into spans
+    std::vector<std::pair<int, int>> spans;       // covered [x0, x1)
+    double uncovered = 0;                         // pixels outside every span
+    std::vector<float> view;                      // padded copy of this frame's view
+    double ones = 0, ones_uncovered = 0;          // per frame
+    std::vector<double> col, pn, pnb;             // sweep state, one value per column
+    std::vector<double> sum_n, sum_nb;            // I and J per visible cell
+  };
+
+  bool simd_active() const override { return simd_; }
+
+  void begin_frame(int camera, const float* view) override {
+    Camera& cam = cams_[static_cast<std::size_t>(camera)];
+    const int w = geometry_.view_width;
+    const int h = geometry_.view_height;
+    double ones = 0, in_spans = 0;
+    for (int y = 0; y < h; ++y) {
+      const float* src = view + static_cast<std::size_t>(y) * w;
+      float* dst = cam.view.data() + static_cast<std::size_t>(y) * stride_;
+      std::copy(src, src + w, dst);
+      for (int x = 0; x < w; ++x) ones += src[x];
+      for (int s = cam.span_off[static_cast<std::size_t>(y)]; s < cam.span_off[static_cast<std::size_t>(y) + 1]; ++s) {
+        const auto [x0, x1] = cam.spans[static_cast<std::size_t>(s)];
+        for (int x = x0; x < std::min(x1, w); ++x) in_spans += src[x];
+      }
+    }
+    cam.ones = ones;
+    cam.ones_uncovered = ones - in_spans;
+  }
+
+  void begin_iteration(std::span<const double> absence) override {
+    for (std::size_t k = 0; k < absence.size(); ++k) {
+      active_[k] = absence[k] <= params_.proba_ignored;
+      log_a_[k] = std::max(std::log(absence[k]), -700.0);
+    }
+  }
+
+  void camera_log_ratio(int camera, std::span<const double> absence, std::span<double> ratio) override {
+    Camera& cam = cams_[static_cast<std::size_t>(camera)];
+    const detail::Kernels& kern = *kernels_;
+    const int w = geometry_.view_width;
+    const int h = geometry_.view_height;
+    double* col = cam.col.data();
+    double* pn = cam.pn.data();
+    double* pnb = cam.pnb.data();
+    std::fill(cam.col.begin(), cam.col.end(), 0.0);
+    std::fill(cam.pn.begin(), cam.pn.end(), 0.0);
+    std::fill(cam.pnb.begin(), cam.pnb.end(), 0.0);
+    double s2[2];
+    for (int y = 0; y <= h; ++y) {
+      // Rectangles whose last row was y - 1: close their sums, take their log out.
+      for (int i = cam.end_off[static_cast<std::size_t>(y)]; i < cam.end_off[static_cast<std::size_t>(y) + 1]; ++i) {
+        const int j = cam.end_idx[static_cast<std::size_t>(i)];
+        const PomRect& r = cam.rects[static_cast<std::size_t>(j)];
+        kern.sum2(pn, pnb, r.xmin, r.xmax, s2);
+        cam.sum_n[static_cast<std::size_t>(j)] += s2[0];
+        cam.sum_nb[static_cast<std::size_t>(j)] += s2[1];
+        const int k = cam.cells[static_cast<std::size_t>(j)];
+        if (active_[static_cast<std::size_t>(k)]) kern.add(col, r.xmin, r.xmax, -log_a_[static_cast<std::size_t>(k)]);
+      }
+      if (y == h) break;
+      // Rectangles whose first row is y: open their sums, put their log in.
+      for (int i = cam.start_off[static_cast<std::size_t>(y)]; i < cam.start_off[static_cast<std::size_t>(y) + 1]; ++i) {
+        const int j = cam.start_idx[static_cast<std::size_t>(i)];
+        const PomRect& r = cam.rects[static_cast<std::size_t>(j)];
+        kern.sum2(pn, pnb, r.xmin, r.xmax, s2);
+        cam.sum_n[static_cast<std::size_t>(j)] = -s2[0];
+        cam.sum_nb[static_cast<std::size_t>(j)] = -s2[1];
+        const int k = cam.cells[static_cast<std::size_t>(j)];
+        if (active_[static_cast<std::size_t>(k)]) kern.add(col, r.xmin, r.xmax, log_a_[static_cast<std::size_t>(k)]);
+      }
+      // The row itself, covered spans only (N = 1 elsewhere).
+      const float* b = cam.view.data() + static_cast<std::size_t>(y) * stride_;
+      for (int s = cam.span_off[static_cast<std::size_t>(y)]; s < cam.span_off[static_cast<std::size_t>(y) + 1]; ++s) {
+        const auto [x0, x1] = cam.spans[static_cast<std::size_t>(s)];
+        kern.row_span(col, b, pn, pnb, x0, x1);
+      }
+    }
+    double s = cam.uncovered, snb = cam.ones_uncovered;
+    for (int x = 0; x < w; ++x) {
+      s += pn[x];
+      snb += pnb[x];
+    }
+    const double area = static_cast<double>(w) * h * (1 + params_.unexplained) - s;
+    const double diff = area + (2 * snb - cam.ones);
+    const double inv_2s2 = 1 / (2 * params_.sigma2);
+    for (std::size_t j = 0; j < cam.cells.size(); ++j) {
+      const auto k = static_cast<std::size_t>(cam.cells[j]);
+      ratio[k] = cell_log_ratio(area, diff, cam.sum_n[j], cam.sum_nb[j], absence[k], inv_2s2);
+    }
+  }
+
+  const detail::Kernels* kernels_ = nullptr;
+  bool simd_ = false;
+  int stride_ = 0;
+  std::vector<double> log_a_;
+  std::vector<std::uint8_t> active_;
+  std::vector<Camera> cams_;
+};
+
+}  // namespace
+
+// --------------------------------------------------------------------------
+Solver::Solver(Geometry geometry, Params params, SolverOptions options)
+    : geometry_(std::move(geometry)), params_(params), options_(options) {
+  const auto g = static_cast<std::size_t>(geometry_.nb_cells);
+  pool_ = std::make_unique<Pool>(std::max(1, std::min(options_.threads, geometry_.nb_cameras())));
+  absence_.resize(g);
+  log_prior_ratio_.resize(g);
+  total_.resize(g);
+  per_camera_.assign(static_cast<std::size_t>(geometry_.nb_cameras()), std::vector<double>(g, 0.0));
+  present_.reserve(static_cast<std::size_t>(geometry_.nb_cameras()));
+}
+
+Solver::~Solver() = default;
+
+bool Solver::uses_simd() const { return simd_active(); }
+
+Result<std::unique_ptr<Solver>> Solver::create(Geometry geometry, Params params, SolverOptions options) {
+  if (geometry.view_width <= 0 || geometry.view_height <= 0) {
+    return Status::error("pom solver: view size must be positive, got " + std::to_string(geometry.view_width) +
+                         "x" + std::to_string(geometry.view_height));
+  }
+  if (geometry.nb_cells <= 0) return Status::error("pom solver: no cells");
+  if (geometry.rectangles.empty()) return Status::error("pom solver: no cameras");
+  for (std::size_t c = 0; c < geometry.rectangles.size(); ++c) {
+    const auto& rects = geometry.rectangles[c];
+    if (rects.size() != static_cast<std::size_t>(geometry.nb_cells)) {
+      return Status::error("pom solver: camera " + std::to_string(c) + " has " + std::to_string(rects.size()) +
+                           " rectangles for " + std::to_string(geometry.nb_cells) + " cells");
+    }
+    for (std::size_t k = 0; k < rects.size(); ++k) {
+      const PomRect& r = rects[k];
+      if (r.visible() && (r.xmin < 0 || r.ymin < 0 || r.xmax >= geometry.view_width ||
+                          r.ymax >= geometry.view_height)) {
+        return Status::error("pom solver: camera " + std::to_string(c) + " cell " + std::to_string(k) +
+                             ": rectangle outside the view");
+      }
+    }
+  }
+  if (!(params.prior > 0 && params.prior < 1)) return Status::error("pom solver: prior must be in (0, 1)");
+  if (!(params.sigma2 > 0)) return Status::error("pom solver: sigma2 must be positive");
+  if (!(params.unexplained > 0)) return Status::error("pom solver: unexplained share must be positive");
+  if (!(params.smoothing >= 0 && params.smoothing < 1)) {
+    return Status::error("pom solver: smoothing must be in [0, 1)");
+  }
+  if (!(params.tolerance >= 0)) return Status::error("pom solver: tolerance must not be negative");
+  if (params.stable_iterations < 1) return Status::error("pom solver: stable_iterations must be at least 1");
+  if (params.max_iterations < 1) return Status::error("pom solver: max_iterations must be at least 1");
+  if (std::isnan(params.proba_ignored)) return Status::error("pom solver: proba_ignored is NaN");
+  if (options.threads < 1) return Status::error("pom solver: threads must be at least 1");
+  std::unique_ptr<Solver> s;
+  if (options.kind == SolverKind::naive) {
+    s.reset(new NaiveSolver(std::move(geometry), params, options));
+  } else {
+    s.reset(new FastSolver(std::move(geometry), params, options));
+  }
+  return s;
+}
+
+Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* observer) {
+  const auto g = static_cast<std::size_t>(geometry_.nb_cells);
+  const int nc = geometry_.nb_cameras();
+  if (frame.views.size() != static_cast<std::size_t>(nc)) {
+    return Status::error("pom solver: " + std::to_string(frame.views.size()) + " views for " +
+                         std::to_string(nc) + " cameras (pass nullptr for a missing camera)");
+  }
+  if (!frame.priors.empty() && frame.priors.size() != g) {
+    return Status::error("pom solver: " + std::to_string(frame.priors.size()) + " priors for " +
+                         std::to_string(g) + " cells");
+  }
+  if (!frame.constant_term.empty() && frame.constant_term.size() != g) {
+    return Status::error("pom solver: " + std::to_string(frame.constant_term.size()) +
+                         " constant terms for " + std::to_string(g) + " cells");
+  }
+  for (std::size_t k = 0; k < frame.priors.size(); ++k) {
+    if (!(frame.priors[k] > 0 && frame.priors[k] < 1)) {
+      return Status::error("pom solver: prior of cell " + std::to_string(k) + " not in (0, 1)");
+    }
+  }
+  for (std::size_t k = 0; k < frame.constant_term.size(); ++k) {
+    if (!std::isfinite(frame.constant_term[k])) {
+      return Status::error("pom solver: constant term of cell " + std::to_string(k) + " is not finite");
+    }
+  }
+  const std::size_t wh = static_cast<std::size_t>(geometry_.view_width) * geometry_.view_height;
+  const auto w = static_cast<std::size_t>(geometry_.view_width);
+  present_.clear();
+  values_.resize(wh);
+  for (int c = 0; c < nc; ++c) {
+    const View& v = frame.views[static_cast<std::size_t>(c)];
+    if (!v.present()) continue;
+    for (std::size_t i = 0; i < wh; ++i) {
+      const float x = v.mask ? static_cast<float>(v.mask[i]) : v.values[i];
+      if (!(x >= 0.0f && x <= 1.0f)) {
+        return Status::error("pom solver: view of camera " + std::to_string(c) + " has value " +
+                             std::to_string(x) + " at pixel (" + std::to_string(i % w) + ", " +
+                             std::to_string(i / w) + "); view values are in [0, 1]");
+      }
+      values_[i] = x;
+    }
+    present_.push_back(c);
+    begin_frame(c, values_.data());
+  }
+  for (auto& v : per_camera_) std::fill(v.begin(), v.end(), 0.0);
+
+  for (std::size_t k = 0; k < g; ++k) {
+    const double p = frame.priors.empty() ? params_.prior : frame.priors[k];
+    log_prior_ratio_[k] = std::log(p / (1 - p));
+    absence_[k] = 1 - p;
+  }
+  auto camera_task = [&](int i) {
+    const int c = present_[static_cast<std::size_t>(i)];
+    std::vector<double>& r = per_camera_[static_cast<std::size_t>(c)];
+    std::fill(r.begin(), r.end(), 0.0);
+    camera_log_ratio(c, absence_, r);
+  };
+  const double s = params_.smoothing;
+  int stable = 0;
+  int it = 0;
+  for (; stable < params_.stable_iterations && it < params_.max_iterations; ++it) {
+    begin_iteration(absence_);
+    pool_->run(static_cast<int>(present_.size()), camera_task);
+    if (frame.constant_term.empty()) {
+      std::fill(total_.begin(), total_.end(), 0.0);
+    } else {
+      std::copy(frame.constant_term.begin(), frame.constant_term.end(), total_.begin());
+    }
+    for (int c : present_) {
+      const std::vector<double>& r = per_camera_[static_cast<std::size_t>(c)];
+      for (std::size_t k = 0; k < g; ++k) total_[k] += r[k];
+    }
+    double e = 0;
+    for (std::size_t k = 0; k < g; ++k) {
+      const double np = s * absence_[k] + (1 - s) / (1 + std::exp(log_prior_ratio_[k] + total_[k]));
+      e = std::max(e, std::abs(absence_[k] - np));
+      absence_[k] = np;
+    }
+    stable = e < params_.tolerance ? stable + 1 : 0;
+    if (observer) {
+      IterationInfo info;
+      info.iteration = it;
+      info.max_change = e;
+      info.absence = absence_;
+      info.camera_log_ratio = per_camera_;
+      observer->on_iteration(info);
+    }
+  }
+  out.occupancy.resize(g);
+  for (std::size_t k = 0; k < g; ++k) out.occupancy[k] = 1 - absence_[k];
+  out.iterations = it;
+  out.converged = stable >= params_.stable_iterations;
+  return Status::ok_status();
+}
+
+void pixel_off_probability(const Geometry& geometry, int camera, std::span<const double> occupancy,
+                           std::vector<double>& out) {
+  const int w = geometry.view_width;
+  out.assign(static_cast<std::size_t>(w) * geometry.view_height, 1.0);
+  if (camera < 0 || camera >= geometry.nb_cameras()) return;
+  const auto& rects = geometry.rectangles[static_cast<std::size_t>(camera)];
+  for (std::size_t k = 0; k < rects.size() && k < occupancy.size(); ++k) {
+    const PomRect& r = rects[k];
+    if (!r.visible()) continue;
+    const double a = 1 - occupancy[k];
+    for (int y = r.ymin; y <= r.ymax; ++y) {
+      for (int x = r.xmin; x <= r.xmax; ++x) out[static_cast<std::size_t>(y) * w + x] *= a;
+    }
+  }
+}
+
+}  // namespace pomnet::pom
