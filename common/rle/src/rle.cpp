@@ -1,0 +1,684 @@
+// pomnet RLE codec; the byte format is documented in pomnet/rle.hpp.
+#include "pomnet/rle.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace pomnet::rle {
+namespace {
+
+using Pos = std::int32_t;  // a column, 0..W (W itself is the row-end sentinel)
+
+constexpr std::uint8_t kModePlain = 0x00;
+constexpr std::uint8_t kModeRowRelative = 0x01;
+constexpr int kMaxVertical = 3;
+constexpr int kMaxGolombZeros = 31;
+constexpr int kSentinels = 3;  // b2 may be looked up two past the last element
+
+Status error_at(std::size_t offset, const std::string& what) {
+  return Status::error("rle: " + what + " at byte offset " + std::to_string(offset));
+}
+
+// ---------------------------------------------------------------------------
+// Transitions of one row of pixels (columns where the colour changes, the
+// pixel left of column 0 counting as background).
+
+std::size_t first_nonzero(const std::uint8_t* row, std::size_t x, std::size_t w) {
+  if constexpr (std::endian::native == std::endian::little) {
+    for (; x + 8 <= w; x += 8) {
+      std::uint64_t v = 0;
+      std::memcpy(&v, row + x, 8);
+      if (v != 0) return x + static_cast<std::size_t>(std::countr_zero(v) / 8);
+    }
+  }
+  for (; x < w; ++x) {
+    if (row[x] != 0) return x;
+  }
+  return w;
+}
+
+std::size_t first_zero(const std::uint8_t* row, std::size_t x, std::size_t w) {
+  if constexpr (std::endian::native == std::endian::little) {
+    constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
+    constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
+    for (; x + 8 <= w; x += 8) {
+      std::uint64_t v = 0;
+      std::memcpy(&v, row + x, 8);
+      // The lowest flagged byte is exactly the first zero byte.
+      const std::uint64_t zero_bytes = (v - kOnes) & ~v & kHighs;
+      if (zero_bytes != 0) return x + static_cast<std::size_t>(std::countr_zero(zero_bytes) / 8);
+    }
+  }
+  for (; x < w; ++x) {
+    if (row[x] == 0) return x;
+  }
+  return w;
+}
+
+void append_row_transitions(const std::uint8_t* row, std::size_t w, std::vector<Pos>& out) {
+  std::size_t x = 0;
+  bool foreground = false;
+  while (true) {
+    x = foreground ? first_zero(row, x, w) : first_nonzero(row, x, w);
+    if (x >= w) return;
+    out.push_back(static_cast<Pos>(x));
+    foreground = !foreground;
+  }
+}
+
+// Every row's transitions, flat, with row y at [row_start[y], row_start[y+1]).
+struct MaskTransitions {
+  std::vector<Pos> positions;
+  std::vector<std::size_t> row_start;
+};
+
+MaskTransitions transitions_of(const std::uint8_t* pixels, int width, int height,
+                               std::ptrdiff_t stride) {
+  MaskTransitions t;
+  t.row_start.reserve(static_cast<std::size_t>(height) + 1);
+  t.row_start.push_back(0);
+  if (width == 0) {
+    t.row_start.resize(static_cast<std::size_t>(height) + 1, 0);
+    return t;
+  }
+  for (int y = 0; y < height; ++y) {
+    append_row_transitions(pixels + static_cast<std::ptrdiff_t>(y) * stride,
+                           static_cast<std::size_t>(width), t.positions);
+    t.row_start.push_back(t.positions.size());
+  }
+  return t;
+}
+
+// ---------------------------------------------------------------------------
+// Encoders
+
+void put_varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
+  while (v >= 0x80) {
+    out.push_back(static_cast<std::uint8_t>(v | 0x80));
+    v >>= 7;
+  }
+  out.push_back(static_cast<std::uint8_t>(v));
+}
+
+std::vector<std::uint8_t> encode_plain(const MaskTransitions& t, int width, int height) {
+  std::vector<std::uint8_t> out;
+  out.reserve(16 + t.positions.size() * 2);
+  out.push_back(kModePlain);
+  const auto w = static_cast<std::uint64_t>(width);
+  const std::uint64_t total = w * static_cast<std::uint64_t>(height);
+  std::uint64_t last_change = 0;
+  bool colour = false;  // colour of the row-major stream just before the current pixel
+  auto change_at = [&](std::uint64_t g) {
+    put_varint(out, g - last_change);
+    last_change = g;
+    colour = !colour;
+  };
+  for (int y = 0; y < height; ++y) {
+    const std::uint64_t row_origin = static_cast<std::uint64_t>(y) * w;
+    const std::size_t begin = t.row_start[static_cast<std::size_t>(y)];
+    const std::size_t end = t.row_start[static_cast<std::size_t>(y) + 1];
+    std::size_t i = begin;
+    const bool starts_foreground = i < end && t.positions[i] == 0;
+    if (starts_foreground) ++i;
+    // Row transitions are relative to a background pixel left of column 0; the
+    // stream's colour at the row start is the previous row's last colour.
+    if (width > 0 && colour != starts_foreground) change_at(row_origin);
+    for (; i < end; ++i) change_at(row_origin + static_cast<std::uint64_t>(t.positions[i]));
+  }
+  put_varint(out, total - last_change);
+  return out;
+}
+
+class BitWriter {
+ public:
+  explicit BitWriter(std::vector<std::uint8_t>& out) : out_(out) {}
+  // Appends the low n bits of v, most significant first; n <= 32.
+  void put(std::uint32_t v, int n) {
+    acc_ = (acc_ << n) | v;
+    pending_ += n;
+    while (pending_ >= 8) {
+      pending_ -= 8;
+      out_.push_back(static_cast<std::uint8_t>(acc_ >> pending_));
+    }
+  }
+  void put_golomb(std::uint64_t n) {
+    const std::uint64_t v = n + 1;
+    const int k = std::bit_width(v) - 1;
+    put(0, k);
+    put(static_cast<std::uint32_t>(v), k + 1);
+  }
+  void flush() {
+    if (pending_ > 0) put(0, 8 - pending_);
+  }
+
+ private:
+  std::vector<std::uint8_t>& out_;
+  std::uint64_t acc_ = 0;
+  int pending_ = 0;
+};
+
+// Code words of mode 1: value, bit count.
+struct Code {
+  std::uint32_t bits;
+  int length;
+};
+constexpr Code kPass{0b0001, 4};
+constexpr Code kHorizontal{0b001, 3};
+// Vertical codes indexed by a1 - b1 + 3.
+constexpr Code kVertical[7] = {{0b0000010, 7}, {0b000010, 6}, {0b010, 3},    {0b1, 1},
+                               {0b011, 3},     {0b000011, 6}, {0b0000011, 7}};
+
+// The b1 / b2 of the format: the first reference transition after a0 that
+// changes colour c, and the one after it. `ref` ends with kSentinels copies of
+// W; `ir` is kept at the first element > a0 and only moves forward.
+struct RefPair {
+  std::int64_t b1;
+  std::int64_t b2;
+};
+RefPair find_b1_b2(const std::vector<Pos>& ref, std::size_t& ir, std::int64_t a0, int colour,
+                   std::int64_t width) {
+  while (ref[ir] <= a0 && ref[ir] < width) ++ir;
+  std::size_t ib = ir;
+  if (static_cast<int>(ib & 1U) != colour) ++ib;
+  const std::int64_t b1 = ref[ib];
+  const std::int64_t b2 = b1 < width ? ref[ib + 1] : width;
+  return {b1, b2};
+}
+
+void encode_row_relative_row(BitWriter& bw, const std::vector<Pos>& ref,
+                             const std::vector<Pos>& cur, std::int64_t width) {
+  std::int64_t a0 = -1;
+  int colour = 0;
+  std::size_t ia = 0;
+  std::size_t ir = 0;
+  while (a0 < width) {
+    while (cur[ia] <= a0) ++ia;
+    const std::int64_t a1 = cur[ia];
+    const std::int64_t a2 = a1 < width ? cur[ia + 1] : width;
+    const RefPair b = find_b1_b2(ref, ir, a0, colour, width);
+    if (b.b2 < a1) {
+      bw.put(kPass.bits, kPass.length);
+      a0 = b.b2;
+    } else if (a1 - b.b1 >= -kMaxVertical && a1 - b.b1 <= kMaxVertical) {
+      const Code& code = kVertical[a1 - b.b1 + kMaxVertical];
+      bw.put(code.bits, code.length);
+      a0 = a1;
+      colour ^= 1;
+    } else {
+      bw.put(kHorizontal.bits, kHorizontal.length);
+      const std::int64_t start = a0 < 0 ? 0 : a0 + 1;
+      bw.put_golomb(static_cast<std::uint64_t>(a1 - start));
+      if (a1 < width) {
+        bw.put_golomb(static_cast<std::uint64_t>(a2 - a1 - 1));
+        a0 = a2;
+      } else {
+        a0 = width;
+      }
+    }
+  }
+}
+
+std::vector<std::uint8_t> encode_row_relative(const MaskTransitions& t, int width, int height) {
+  std::vector<std::uint8_t> out;
+  out.reserve(16 + t.positions.size());
+  out.push_back(kModeRowRelative);
+  if (width == 0 || height == 0) return out;
+  BitWriter bw(out);
+  std::vector<Pos> ref(kSentinels, width);
+  std::vector<Pos> cur;
+  for (int y = 0; y < height; ++y) {
+    const auto first = t.positions.begin() + static_cast<std::ptrdiff_t>(t.row_start[y]);
+    const auto last = t.positions.begin() + static_cast<std::ptrdiff_t>(t.row_start[y + 1]);
+    cur.assign(first, last);
+    cur.insert(cur.end(), kSentinels, width);
+    encode_row_relative_row(bw, ref, cur, width);
+    std::swap(ref, cur);
+  }
+  bw.flush();
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+// Decoders: a row source yields each row's transitions (validated), a sink
+// writes them out.
+
+class PlainSource {
+ public:
+  PlainSource(std::span<const std::uint8_t> bytes, int width, int height)
+      : bytes_(bytes),
+        width_(width),
+        unassigned_(static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height)) {}
+
+  Status start() {
+    // L0, the only run that may be 0; colour_ starts "foreground" so that
+    // reading L0 flips it to background.
+    colour_ = true;
+    if (Status s = read_run(true); !s) return s;
+    return Status::ok_status();
+  }
+
+  Status next_row() {
+    row_.clear();
+    if (Status s = refill(); !s) return s;
+    if (colour_) row_.push_back(0);
+    std::uint64_t x = 0;
+    const auto w = static_cast<std::uint64_t>(width_);
+    while (true) {
+      const std::uint64_t take = std::min(remaining_, w - x);
+      x += take;
+      remaining_ -= take;
+      if (x == w) break;
+      if (Status s = refill(); !s) return s;
+      row_.push_back(static_cast<Pos>(x));
+    }
+    return Status::ok_status();
+  }
+
+  Status finish() const {
+    if (pos_ != bytes_.size()) {
+      return error_at(pos_, "mode 0: " + std::to_string(bytes_.size() - pos_) +
+                                " trailing byte(s) after the run that completes the mask");
+    }
+    return Status::ok_status();
+  }
+
+  const std::vector<Pos>& row() const { return row_; }
+
+ private:
+  Status refill() {
+    while (remaining_ == 0) {
+      if (Status s = read_run(false); !s) return s;
+    }
+    return Status::ok_status();
+  }
+
+  Status read_run(bool first) {
+    const std::size_t at = pos_;
+    std::uint64_t v = 0;
+    int shift = 0;
+    while (true) {
+      if (pos_ >= bytes_.size()) {
+        if (pos_ == at) {
+          return error_at(at, "mode 0: truncated input: it ends with " +
+                                  std::to_string(unassigned_) + " pixel(s) not covered by runs");
+        }
+        return error_at(at, "mode 0: truncated varint");
+      }
+      const std::uint8_t byte = bytes_[pos_++];
+      const std::uint64_t group = byte & 0x7fU;
+      if (shift == 63 && group > 1) return error_at(at, "mode 0: overlong varint (over 64 bits)");
+      v |= group << shift;
+      if ((byte & 0x80U) == 0) {
+        if (byte == 0 && pos_ - at > 1) {
+          return error_at(at, "mode 0: overlong varint (non-minimal encoding)");
+        }
+        break;
+      }
+      shift += 7;
+      if (shift > 63) return error_at(at, "mode 0: overlong varint (over 10 bytes)");
+    }
+    if (v == 0 && !first) return error_at(at, "mode 0: zero-length run (only the first may be 0)");
+    if (v > unassigned_) {
+      return error_at(at, "mode 0: run of " + std::to_string(v) +
+                              " pixel(s) overflows the image (" + std::to_string(unassigned_) +
+                              " pixel(s) left)");
+    }
+    unassigned_ -= v;
+    remaining_ = v;
+    colour_ = !colour_;
+    return Status::ok_status();
+  }
+
+  std::span<const std::uint8_t> bytes_;
+  std::size_t pos_ = 1;  // after the mode byte
+  int width_;
+  std::uint64_t unassigned_;  // pixels not yet covered by a run read
+  std::uint64_t remaining_ = 0;  // pixels of the current run not yet placed
+  bool colour_ = false;
+  std::vector<Pos> row_;
+};
+
+class BitReader {
+ public:
+  explicit BitReader(std::span<const std::uint8_t> bytes) : bytes_(bytes) {}
+  // Byte offset (in the whole input) of the next bit.
+  std::size_t offset() const { return static_cast<std::size_t>(bit_ / 8); }
+  bool at_end() const { return bit_ >= bytes_.size() * 8; }
+  // Reads one bit; false when the input is exhausted.
+  bool read(int& bit) {
+    if (at_end()) return false;
+    bit = (bytes_[static_cast<std::size_t>(bit_ / 8)] >> (7 - bit_ % 8)) & 1;
+    ++bit_;
+    return true;
+  }
+  std::uint64_t bit_position() const { return bit_; }
+  void set_bit_position(std::uint64_t b) { bit_ = b; }
+
+ private:
+  std::span<const std::uint8_t> bytes_;
+  std::uint64_t bit_ = 8;  // after the mode byte
+};
+
+class RowRelativeSource {
+ public:
+  RowRelativeSource(std::span<const std::uint8_t> bytes, int width)
+      : reader_(bytes), bytes_(bytes), width_(width), ref_(kSentinels, width) {}
+
+  Status start() { return Status::ok_status(); }
+
+  Status next_row() {
+    cur_.clear();
+    const std::int64_t w = width_;
+    std::int64_t a0 = -1;
+    int colour = 0;
+    std::size_t ir = 0;
+    while (a0 < w) {
+      const std::size_t at = reader_.offset();
+      int kind = 0;  // 0 vertical, 1 pass, 2 horizontal
+      int delta = 0;
+      if (Status s = read_code(kind, delta, at); !s) return s;
+      const RefPair b = find_b1_b2(ref_, ir, a0, colour, w);
+      if (kind == 1) {
+        if (b.b2 >= w) {
+          return error_at(at, "mode 1: pass code with no reference transition left in row " +
+                                  std::to_string(row_));
+        }
+        a0 = b.b2;
+      } else if (kind == 0) {
+        const std::int64_t a1 = b.b1 + delta;
+        if (a1 <= a0 || a1 > w) {
+          return error_at(at, "mode 1: vertical code puts a transition at column " +
+                                  std::to_string(a1) + ", outside (" + std::to_string(a0) + ", " +
+                                  std::to_string(w) + "] in row " + std::to_string(row_));
+        }
+        if (a1 < w) cur_.push_back(static_cast<Pos>(a1));
+        a0 = a1;
+        colour ^= 1;
+      } else {
+        std::uint64_t n1 = 0;
+        if (Status s = read_golomb(n1); !s) return s;
+        const std::int64_t start = a0 < 0 ? 0 : a0 + 1;
+        if (n1 > static_cast<std::uint64_t>(w - start)) {
+          return error_at(at, "mode 1: horizontal run of " + std::to_string(n1 + (a0 < 0 ? 0 : 1)) +
+                                  " pixel(s) from column " + std::to_string(std::max<std::int64_t>(a0, 0)) +
+                                  " overflows row " + std::to_string(row_) + " (width " +
+                                  std::to_string(w) + ")");
+        }
+        const std::int64_t a1 = start + static_cast<std::int64_t>(n1);
+        if (a1 == w) {
+          a0 = w;
+          continue;
+        }
+        std::uint64_t n2 = 0;
+        if (Status s = read_golomb(n2); !s) return s;
+        if (n2 >= static_cast<std::uint64_t>(w - a1)) {
+          return error_at(at, "mode 1: horizontal run of " + std::to_string(n2 + 1) +
+                                  " pixel(s) from column " + std::to_string(a1) + " overflows row " +
+                                  std::to_string(row_) + " (width " + std::to_string(w) + ")");
+        }
+        const std::int64_t a2 = a1 + 1 + static_cast<std::int64_t>(n2);
+        cur_.push_back(static_cast<Pos>(a1));
+        if (a2 < w) cur_.push_back(static_cast<Pos>(a2));
+        a0 = a2;
+      }
+    }
+    // The row becomes the next row's reference.
+    ref_.assign(cur_.begin(), cur_.end());
+    ref_.insert(ref_.end(), kSentinels, width_);
+    ++row_;
+    return Status::ok_status();
+  }
+
+  Status finish() {
+    const std::uint64_t bit = reader_.bit_position();
+    if (bit % 8 != 0) {
+      const std::size_t byte = static_cast<std::size_t>(bit / 8);
+      const auto mask = static_cast<std::uint8_t>(0xffU >> (bit % 8));
+      if ((bytes_[byte] & mask) != 0) {
+        return error_at(byte, "mode 1: nonzero padding bits after the last row");
+      }
+      reader_.set_bit_position((bit / 8 + 1) * 8);
+    }
+    const std::size_t end = static_cast<std::size_t>(reader_.bit_position() / 8);
+    if (end != bytes_.size()) {
+      return error_at(end, "mode 1: " + std::to_string(bytes_.size() - end) +
+                               " trailing byte(s) after the last row");
+    }
+    return Status::ok_status();
+  }
+
+  const std::vector<Pos>& row() const { return cur_; }
+
+ private:
+  Status truncated(std::size_t at) const {
+    return error_at(at, "mode 1: truncated input in row " + std::to_string(row_));
+  }
+
+  Status read_code(int& kind, int& delta, std::size_t at) {
+    int zeros = 0;
+    int bit = 0;
+    while (true) {
+      if (!reader_.read(bit)) return truncated(at);
+      if (bit == 1) break;
+      if (++zeros == 6) {
+        return error_at(at, "mode 1: invalid code (six 0 bits) in row " + std::to_string(row_));
+      }
+    }
+    switch (zeros) {
+      case 0:
+        kind = 0;
+        delta = 0;
+        return Status::ok_status();
+      case 2:
+        kind = 2;
+        return Status::ok_status();
+      case 3:
+        kind = 1;
+        return Status::ok_status();
+      default:
+        break;
+    }
+    // 01x, 00001x, 000001x: x = 1 right, 0 left.
+    if (!reader_.read(bit)) return truncated(at);
+    const int magnitude = zeros == 1 ? 1 : zeros - 2;
+    kind = 0;
+    delta = bit == 1 ? magnitude : -magnitude;
+    return Status::ok_status();
+  }
+
+  Status read_golomb(std::uint64_t& n) {
+    const std::size_t at = reader_.offset();
+    int zeros = 0;
+    int bit = 0;
+    while (true) {
+      if (!reader_.read(bit)) return truncated(at);
+      if (bit == 1) break;
+      if (++zeros > kMaxGolombZeros) {
+        return error_at(at, "mode 1: overlong run length (over 31 leading 0 bits) in row " +
+                                std::to_string(row_));
+      }
+    }
+    std::uint64_t v = 1;
+    for (int i = 0; i < zeros; ++i) {
+      if (!reader_.read(bit)) return truncated(at);
+      v = (v << 1) | static_cast<std::uint64_t>(bit);
+    }
+    n = v - 1;
+    return Status::ok_status();
+  }
+
+  BitReader reader_;
+  std::span<const std::uint8_t> bytes_;
+  int width_;
+  int row_ = 0;
+  std::vector<Pos> ref_;
+  std::vector<Pos> cur_;
+};
+
+// Writes one row from transitions (non-decreasing, each <= w).
+void fill_row(std::uint8_t* row, std::int64_t w, const std::vector<Pos>& t, std::uint8_t fg) {
+  std::int64_t x = 0;
+  std::uint8_t v = 0;
+  for (const Pos p : t) {
+    std::memset(row + x, v, static_cast<std::size_t>(p - x));
+    x = p;
+    v = v != 0 ? 0 : fg;
+  }
+  std::memset(row + x, v, static_cast<std::size_t>(w - x));
+}
+
+class FullSink {
+ public:
+  FullSink(std::uint8_t* out, int width, std::ptrdiff_t stride, std::uint8_t fg)
+      : out_(out), width_(width), stride_(stride), fg_(fg) {}
+  void row(int y, const std::vector<Pos>& t) {
+    fill_row(out_ + static_cast<std::ptrdiff_t>(y) * stride_, width_, t, fg_);
+  }
+
+ private:
+  std::uint8_t* out_;
+  int width_;
+  std::ptrdiff_t stride_;
+  std::uint8_t fg_;
+};
+
+// Nearest-neighbour: dst (x, y) <- src (floor(x*sw/dw), floor(y*sh/dh)).
+// dst rows j with floor(j*sh/dh) == y are j in [ceil(y*dh/sh), ceil((y+1)*dh/sh));
+// src transition t maps to dst column ceil(t*dw/sw) (the first x sampling >= t).
+class ResizeSink {
+ public:
+  ResizeSink(std::uint8_t* out, int src_w, int src_h, int dst_w, int dst_h, std::ptrdiff_t stride,
+             std::uint8_t fg)
+      : out_(out), sw_(src_w), sh_(src_h), dw_(dst_w), dh_(dst_h), stride_(stride), fg_(fg) {}
+  void row(int y, const std::vector<Pos>& t) {
+    const std::int64_t j_begin = ceil_div(static_cast<std::int64_t>(y) * dh_, sh_);
+    const std::int64_t j_end = ceil_div((static_cast<std::int64_t>(y) + 1) * dh_, sh_);
+    if (j_begin >= j_end || dw_ == 0) return;
+    mapped_.clear();
+    for (const Pos p : t) mapped_.push_back(static_cast<Pos>(ceil_div(p * dw_, sw_)));
+    std::uint8_t* first = out_ + j_begin * stride_;
+    fill_row(first, dw_, mapped_, fg_);
+    for (std::int64_t j = j_begin + 1; j < j_end; ++j) {
+      std::memcpy(out_ + j * stride_, first, static_cast<std::size_t>(dw_));
+    }
+  }
+
+ private:
+  static std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return (a + b - 1) / b; }
+  std::uint8_t* out_;
+  std::int64_t sw_, sh_, dw_, dh_;
+  std::ptrdiff_t stride_;
+  std::uint8_t fg_;
+  std::vector<Pos> mapped_;
+};
+
+template <typename Source, typename Sink>
+Status run_decoder(Source& source, int height, bool has_rows, Sink& sink) {
+  if (Status s = source.start(); !s) return s;
+  if (has_rows) {
+    for (int y = 0; y < height; ++y) {
+      if (Status s = source.next_row(); !s) return s;
+      sink.row(y, source.row());
+    }
+  }
+  return source.finish();
+}
+
+template <typename Sink>
+Status decode_with(std::span<const std::uint8_t> bytes, int width, int height, Sink& sink) {
+  if (bytes.empty()) return error_at(0, "empty input (no mode byte)");
+  const bool has_rows = width > 0 && height > 0;
+  switch (bytes[0]) {
+    case kModePlain: {
+      PlainSource source(bytes, width, height);
+      return run_decoder(source, height, has_rows, sink);
+    }
+    case kModeRowRelative: {
+      RowRelativeSource source(bytes, width);
+      return run_decoder(source, height, has_rows, sink);
+    }
+    default: {
+      static constexpr char kHex[] = "0123456789abcdef";
+      const std::string hex{'0', 'x', kHex[bytes[0] >> 4], kHex[bytes[0] & 15]};
+      return error_at(0, "unknown mode byte " + hex + " (this decoder knows 0x00 and 0x01)");
+    }
+  }
+}
+
+Status check_size(int width, int height, const char* what) {
+  if (width < 0 || height < 0) {
+    return Status::error(std::string("rle: negative ") + what + " size " + std::to_string(width) +
+                         "x" + std::to_string(height));
+  }
+  return Status::ok_status();
+}
+
+Status check_output(const std::uint8_t* out, int width, int height, std::ptrdiff_t stride) {
+  if (stride < width) {
+    return Status::error("rle: output stride " + std::to_string(stride) + " is less than width " +
+                         std::to_string(width));
+  }
+  if (out == nullptr && width > 0 && height > 0) return Status::error("rle: null output buffer");
+  return Status::ok_status();
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_mask(const std::uint8_t* pixels, int width, int height,
+                                      std::ptrdiff_t stride, Mode mode) {
+  if (width < 0 || height < 0) throw std::invalid_argument("rle::encode_mask: negative size");
+  if (stride < width) throw std::invalid_argument("rle::encode_mask: stride less than width");
+  if (pixels == nullptr && width > 0 && height > 0) {
+    throw std::invalid_argument("rle::encode_mask: null pixels");
+  }
+  const MaskTransitions t = transitions_of(pixels, width, height, stride);
+  switch (mode) {
+    case Mode::plain_runs:
+      return encode_plain(t, width, height);
+    case Mode::row_relative:
+      return encode_row_relative(t, width, height);
+    case Mode::automatic:
+      break;
+    default:
+      throw std::invalid_argument("rle::encode_mask: unknown mode");
+  }
+  std::vector<std::uint8_t> relative = encode_row_relative(t, width, height);
+  std::vector<std::uint8_t> plain = encode_plain(t, width, height);
+  return plain.size() < relative.size() ? plain : relative;
+}
+
+Status decode_mask(std::span<const std::uint8_t> bytes, int width, int height, std::uint8_t* out,
+                   std::ptrdiff_t out_stride, std::uint8_t foreground) {
+  if (Status s = check_size(width, height, "mask"); !s) return s;
+  if (Status s = check_output(out, width, height, out_stride); !s) return s;
+  FullSink sink(out, width, out_stride, foreground);
+  return decode_with(bytes, width, height, sink);
+}
+
+Status decode_mask_resized(std::span<const std::uint8_t> bytes, int src_width, int src_height,
+                           int dst_width, int dst_height, std::uint8_t* out,
+                           std::ptrdiff_t out_stride, std::uint8_t foreground) {
+  if (Status s = check_size(src_width, src_height, "source"); !s) return s;
+  if (Status s = check_size(dst_width, dst_height, "destination"); !s) return s;
+  if ((dst_width > 0 && src_width == 0) || (dst_height > 0 && src_height == 0)) {
+    return Status::error("rle: cannot resize a " + std::to_string(src_width) + "x" +
+                         std::to_string(src_height) + " mask to " + std::to_string(dst_width) +
+                         "x" + std::to_string(dst_height));
+  }
+  if (Status s = check_output(out, dst_width, dst_height, out_stride); !s) return s;
+  ResizeSink sink(out, src_width, src_height, dst_width, dst_height, out_stride, foreground);
+  return decode_with(bytes, src_width, src_height, sink);
+}
+
+Result<Mode> encoded_mode(std::span<const std::uint8_t> bytes) {
+  if (bytes.empty()) return error_at(0, "empty input (no mode byte)");
+  if (bytes[0] == kModePlain) return Mode::plain_runs;
+  if (bytes[0] == kModeRowRelative) return Mode::row_relative;
+  return error_at(0, "unknown mode byte");
+}
+
+}  // namespace pomnet::rle
