@@ -2,7 +2,8 @@
 # Pure: standard library only. The AVX2/FMA kernels carry a target attribute
 # and are chosen at run time, so the default build stays portable.
 pomnet_library(NAME pom
-  SOURCES src/solver.cpp src/kernels_scalar.cpp src/kernels_avx2.cpp
+  SOURCES src/solver.cpp src/kernels_scalar.cpp src/kernels_avx2.cpp src/uwb_term.cpp
+    src/detections.cpp
   PUBLIC_DEPS pomnet::core
   PRIVATE_DEPS Threads::Threads)
 target_link_libraries(pomnet_pom PUBLIC Threads::Threads)
