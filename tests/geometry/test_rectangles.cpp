@@ -29,6 +29,14 @@ TEST(PersonRectangle, HandCheckedAtFiveMetres) {
   EXPECT_EQ(r, (PomRect{295, 259, 345, 451}));
 }
 
+TEST(PersonRectangle, HandCheckedRoundingAtFourMetres) {
+  // Person at (4, 0): u = 320 -+ 500 * 0.25 / 4 = 288.75 .. 351.25; 288.75
+  // lies in pixel 289 ([288.5, 289.5)), 351.25 in 351. Top: 240 + 100 / 4.25
+  // = 263.53, in pixel 264. Feet: 240 + 1000 / 3.75 = 506.7, clipped to 479.
+  const PomRect r = person_rectangle(level_camera(), {4, 0});
+  EXPECT_EQ(r, (PomRect{289, 264, 351, 479}));
+}
+
 TEST(PersonRectangle, HandCheckedInAHalfSizeView) {
   // The same box in a 320x240 view: view = (full + 0.5) / 2 - 0.5.
   // u 295..345 -> 147.25..172.25 -> pixels 147..172;

@@ -7,7 +7,9 @@
 // Every error message starts "<file>:<line>:<column>: " (line and column
 // 1-based, the position of the offending field, or of the enclosing block
 // for a missing field) and names the field by its path in the room, e.g.
-//   rooms/lab.textproto:23:5: cameras[1] ("door").intrinsics.fx: must be > 0, got -500
+//   rooms/lab.textproto:23:16: cameras[1].intrinsics.fx: must be > 0, got -500 (camera "door")
+//   rooms/lab.textproto:1:1: cameras: at least one camera is required
+// A missing field points at the block that lacks it (the room itself: 1:1).
 // A file with several problems reports all of them, one per line.
 
 #include <filesystem>
