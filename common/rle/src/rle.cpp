@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -27,68 +30,90 @@ Status error_at(std::size_t offset, const std::string& what) {
 // Transitions of one row of pixels (columns where the colour changes, the
 // pixel left of column 0 counting as background).
 
-std::size_t first_nonzero(const std::uint8_t* row, std::size_t x, std::size_t w) {
-  if constexpr (std::endian::native == std::endian::little) {
-    for (; x + 8 <= w; x += 8) {
-      std::uint64_t v = 0;
-      std::memcpy(&v, row + x, 8);
-      if (v != 0) return x + static_cast<std::size_t>(std::countr_zero(v) / 8);
+// Foreground bits of n <= 64 pixels: bit i set when p[i] != 0.
+std::uint64_t foreground_bits(const std::uint8_t* p, std::size_t n) {
+  std::uint64_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) m |= static_cast<std::uint64_t>(p[i] != 0) << i;
+  return m;
+}
+
+// The same for exactly 64 pixels, with SSE2 (the x86-64 baseline) when there.
+std::uint64_t foreground_bits64(const std::uint8_t* p) {
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  const auto* q = reinterpret_cast<const __m128i*>(p);
+  const __m128i a = _mm_loadu_si128(q);
+  const __m128i b = _mm_loadu_si128(q + 1);
+  const __m128i c = _mm_loadu_si128(q + 2);
+  const __m128i d = _mm_loadu_si128(q + 3);
+  // Uniform words (the common case) with one compare each.
+  const __m128i any = _mm_or_si128(_mm_or_si128(a, b), _mm_or_si128(c, d));
+  if (_mm_movemask_epi8(_mm_cmpeq_epi8(any, zero)) == 0xffff) return 0;
+  const __m128i all = _mm_min_epu8(_mm_min_epu8(a, b), _mm_min_epu8(c, d));
+  if (_mm_movemask_epi8(_mm_cmpeq_epi8(all, zero)) == 0) return ~std::uint64_t{0};
+  std::uint64_t m = 0;
+  for (int i = 0; i < 4; ++i) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * i));
+    const auto zero_bytes = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
+    m |= static_cast<std::uint64_t>(~zero_bytes & 0xffffU) << (16 * i);
+  }
+  return m;
+#else
+  return foreground_bits(p, 64);
+#endif
+}
+
+// Appends the row's transitions, then kSentinels copies of w; returns the count.
+// Works on 64-pixel words: the transitions are the bits where a pixel differs
+// from its left neighbour, so a word costs a few instructions plus one per
+// transition, with no data-dependent branch per pixel.
+std::size_t append_row_transitions(const std::uint8_t* row, std::size_t w, std::vector<Pos>& out) {
+  const std::size_t before = out.size();
+  std::uint64_t carry = 0;  // the colour of the pixel left of this word
+  for (std::size_t x = 0; x < w; x += 64) {
+    const std::size_t n = std::min<std::size_t>(64, w - x);
+    const std::uint64_t m = n == 64 ? foreground_bits64(row + x) : foreground_bits(row + x, n);
+    std::uint64_t changes = m ^ ((m << 1) | carry);
+    if (n < 64) changes &= (std::uint64_t{1} << n) - 1;
+    carry = m >> 63;
+    while (changes != 0) {
+      out.push_back(static_cast<Pos>(x + static_cast<std::size_t>(std::countr_zero(changes))));
+      changes &= changes - 1;
     }
   }
-  for (; x < w; ++x) {
-    if (row[x] != 0) return x;
-  }
-  return w;
+  const std::size_t count = out.size() - before;
+  out.insert(out.end(), kSentinels, static_cast<Pos>(w));
+  return count;
 }
 
-std::size_t first_zero(const std::uint8_t* row, std::size_t x, std::size_t w) {
-  if constexpr (std::endian::native == std::endian::little) {
-    constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
-    constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
-    for (; x + 8 <= w; x += 8) {
-      std::uint64_t v = 0;
-      std::memcpy(&v, row + x, 8);
-      // The lowest flagged byte is exactly the first zero byte.
-      const std::uint64_t zero_bytes = (v - kOnes) & ~v & kHighs;
-      if (zero_bytes != 0) return x + static_cast<std::size_t>(std::countr_zero(zero_bytes) / 8);
-    }
-  }
-  for (; x < w; ++x) {
-    if (row[x] == 0) return x;
-  }
-  return w;
-}
-
-void append_row_transitions(const std::uint8_t* row, std::size_t w, std::vector<Pos>& out) {
-  std::size_t x = 0;
-  bool foreground = false;
-  while (true) {
-    x = foreground ? first_zero(row, x, w) : first_nonzero(row, x, w);
-    if (x >= w) return;
-    out.push_back(static_cast<Pos>(x));
-    foreground = !foreground;
-  }
-}
-
-// Every row's transitions, flat, with row y at [row_start[y], row_start[y+1]).
+// Every row's transitions, flat: row y is positions[begin[y] .. begin[y] +
+// count[y]), followed by kSentinels copies of W. Row -1 (the reference of row
+// 0) is `blank`, just the sentinels.
 struct MaskTransitions {
   std::vector<Pos> positions;
-  std::vector<std::size_t> row_start;
+  std::vector<std::size_t> begin;
+  std::vector<std::size_t> count;
+  std::vector<Pos> blank;
+  const Pos* row(int y) const { return positions.data() + begin[static_cast<std::size_t>(y)]; }
+  std::size_t row_count(int y) const { return count[static_cast<std::size_t>(y)]; }
 };
 
 MaskTransitions transitions_of(const std::uint8_t* pixels, int width, int height,
                                std::ptrdiff_t stride) {
   MaskTransitions t;
-  t.row_start.reserve(static_cast<std::size_t>(height) + 1);
-  t.row_start.push_back(0);
-  if (width == 0) {
-    t.row_start.resize(static_cast<std::size_t>(height) + 1, 0);
-    return t;
-  }
-  for (int y = 0; y < height; ++y) {
-    append_row_transitions(pixels + static_cast<std::ptrdiff_t>(y) * stride,
-                           static_cast<std::size_t>(width), t.positions);
-    t.row_start.push_back(t.positions.size());
+  t.blank.assign(kSentinels, width);
+  const auto rows = static_cast<std::size_t>(height);
+  t.begin.resize(rows);
+  t.count.resize(rows);
+  t.positions.reserve(rows * (kSentinels + 16));
+  for (std::size_t y = 0; y < rows; ++y) {
+    t.begin[y] = t.positions.size();
+    if (width == 0) {
+      t.positions.insert(t.positions.end(), kSentinels, 0);
+      continue;
+    }
+    t.count[y] = append_row_transitions(pixels + static_cast<std::ptrdiff_t>(y) * stride,
+                                        static_cast<std::size_t>(width), t.positions);
   }
   return t;
 }
@@ -104,55 +129,89 @@ void put_varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
   out.push_back(static_cast<std::uint8_t>(v));
 }
 
-std::vector<std::uint8_t> encode_plain(const MaskTransitions& t, int width, int height) {
-  std::vector<std::uint8_t> out;
-  out.reserve(16 + t.positions.size() * 2);
-  out.push_back(kModePlain);
+std::size_t varint_size(std::uint64_t v) {
+  return v < 0x80 ? 1 : static_cast<std::size_t>((std::bit_width(v) + 6) / 7);
+}
+
+// Calls run(length) for each mode-0 run, in order.
+template <typename RunFn>
+void for_each_plain_run(const MaskTransitions& t, int width, int height, RunFn&& run) {
   const auto w = static_cast<std::uint64_t>(width);
   const std::uint64_t total = w * static_cast<std::uint64_t>(height);
   std::uint64_t last_change = 0;
   bool colour = false;  // colour of the row-major stream just before the current pixel
   auto change_at = [&](std::uint64_t g) {
-    put_varint(out, g - last_change);
+    run(g - last_change);
     last_change = g;
     colour = !colour;
   };
-  for (int y = 0; y < height; ++y) {
-    const std::uint64_t row_origin = static_cast<std::uint64_t>(y) * w;
-    const std::size_t begin = t.row_start[static_cast<std::size_t>(y)];
-    const std::size_t end = t.row_start[static_cast<std::size_t>(y) + 1];
-    std::size_t i = begin;
-    const bool starts_foreground = i < end && t.positions[i] == 0;
-    if (starts_foreground) ++i;
-    // Row transitions are relative to a background pixel left of column 0; the
-    // stream's colour at the row start is the previous row's last colour.
-    if (width > 0 && colour != starts_foreground) change_at(row_origin);
-    for (; i < end; ++i) change_at(row_origin + static_cast<std::uint64_t>(t.positions[i]));
+  if (width > 0) {
+    for (int y = 0; y < height; ++y) {
+      const std::uint64_t row_origin = static_cast<std::uint64_t>(y) * w;
+      const Pos* p = t.row(y);
+      const Pos* end = p + t.row_count(y);
+      const bool starts_foreground = p < end && *p == 0;
+      if (starts_foreground) ++p;
+      // Row transitions are relative to a background pixel left of column 0; the
+      // stream's colour at the row start is the previous row's last colour.
+      if (colour != starts_foreground) change_at(row_origin);
+      for (; p < end; ++p) change_at(row_origin + static_cast<std::uint64_t>(*p));
+    }
   }
-  put_varint(out, total - last_change);
+  run(total - last_change);
+}
+
+std::vector<std::uint8_t> encode_plain(const MaskTransitions& t, int width, int height) {
+  std::vector<std::uint8_t> out;
+  out.reserve(16 + t.positions.size() * 2);
+  out.push_back(kModePlain);
+  for_each_plain_run(t, width, height, [&](std::uint64_t n) { put_varint(out, n); });
   return out;
+}
+
+std::size_t plain_size(const MaskTransitions& t, int width, int height) {
+  std::size_t size = 1;
+  for_each_plain_run(t, width, height, [&](std::uint64_t n) { size += varint_size(n); });
+  return size;
 }
 
 class BitWriter {
  public:
   explicit BitWriter(std::vector<std::uint8_t>& out) : out_(out) {}
-  // Appends the low n bits of v, most significant first; n <= 32.
+  // Appends the low n bits of v, most significant first; n <= 32. Bytes go out
+  // four at a time, so the per-code branch is rarely taken.
   void put(std::uint32_t v, int n) {
     acc_ = (acc_ << n) | v;
     pending_ += n;
-    while (pending_ >= 8) {
-      pending_ -= 8;
-      out_.push_back(static_cast<std::uint8_t>(acc_ >> pending_));
+    if (pending_ >= 32) {
+      pending_ -= 32;
+      const auto word = static_cast<std::uint32_t>(acc_ >> pending_);
+      const std::uint8_t bytes[4] = {static_cast<std::uint8_t>(word >> 24),
+                                     static_cast<std::uint8_t>(word >> 16),
+                                     static_cast<std::uint8_t>(word >> 8),
+                                     static_cast<std::uint8_t>(word)};
+      out_.insert(out_.end(), bytes, bytes + 4);
     }
   }
   void put_golomb(std::uint64_t n) {
     const std::uint64_t v = n + 1;
     const int k = std::bit_width(v) - 1;
-    put(0, k);
-    put(static_cast<std::uint32_t>(v), k + 1);
+    if (k < 16) {
+      put(static_cast<std::uint32_t>(v), 2 * k + 1);  // k zeros then v
+    } else {
+      put(0, k);
+      put(static_cast<std::uint32_t>(v), k + 1);
+    }
   }
+  // Pads with 0 bits to a whole byte and writes what is pending.
   void flush() {
-    if (pending_ > 0) put(0, 8 - pending_);
+    const int pad = (8 - pending_ % 8) % 8;
+    acc_ <<= pad;
+    pending_ += pad;
+    while (pending_ > 0) {
+      pending_ -= 8;
+      out_.push_back(static_cast<std::uint8_t>(acc_ >> pending_));
+    }
   }
 
  private:
@@ -179,7 +238,7 @@ struct RefPair {
   std::int64_t b1;
   std::int64_t b2;
 };
-RefPair find_b1_b2(const std::vector<Pos>& ref, std::size_t& ir, std::int64_t a0, int colour,
+RefPair find_b1_b2(const Pos* ref, std::size_t& ir, std::int64_t a0, int colour,
                    std::int64_t width) {
   while (ref[ir] <= a0 && ref[ir] < width) ++ir;
   std::size_t ib = ir;
@@ -189,35 +248,46 @@ RefPair find_b1_b2(const std::vector<Pos>& ref, std::size_t& ir, std::int64_t a0
   return {b1, b2};
 }
 
-void encode_row_relative_row(BitWriter& bw, const std::vector<Pos>& ref,
-                             const std::vector<Pos>& cur, std::int64_t width) {
+// One row of mode 1 (see the header). ia indexes a1 in cur and its parity is
+// the colour c; ir is the first reference index > a0. The 3 sentinels make
+// every lookup below valid without bounds tests: a2 and b2 read W when there
+// is nothing left.
+void encode_row_relative_row(BitWriter& bw, const Pos* ref, const Pos* cur, std::int64_t width) {
   std::int64_t a0 = -1;
-  int colour = 0;
   std::size_t ia = 0;
   std::size_t ir = 0;
   while (a0 < width) {
-    while (cur[ia] <= a0) ++ia;
+    // ir usually moves 0, 1 or 2 places: two branch-free steps, then a loop.
+    ir += static_cast<std::size_t>(ref[ir] <= a0);
+    ir += static_cast<std::size_t>(ref[ir] <= a0);
+    while (ref[ir] <= a0) ++ir;
+    const std::size_t ib = ir + ((ir ^ ia) & 1U);
+    const std::int64_t b1 = ref[ib];
+    const std::int64_t b2 = ref[ib + 1];
     const std::int64_t a1 = cur[ia];
-    const std::int64_t a2 = a1 < width ? cur[ia + 1] : width;
-    const RefPair b = find_b1_b2(ref, ir, a0, colour, width);
-    if (b.b2 < a1) {
+    if (b2 < a1) {
       bw.put(kPass.bits, kPass.length);
-      a0 = b.b2;
-    } else if (a1 - b.b1 >= -kMaxVertical && a1 - b.b1 <= kMaxVertical) {
-      const Code& code = kVertical[a1 - b.b1 + kMaxVertical];
+      a0 = b2;
+      continue;
+    }
+    const std::int64_t d = a1 - b1;
+    if (d >= -kMaxVertical && d <= kMaxVertical) {
+      const Code& code = kVertical[d + kMaxVertical];
       bw.put(code.bits, code.length);
       a0 = a1;
-      colour ^= 1;
+      ++ia;
+      continue;
+    }
+    bw.put(kHorizontal.bits, kHorizontal.length);
+    const std::int64_t start = a0 < 0 ? 0 : a0 + 1;
+    bw.put_golomb(static_cast<std::uint64_t>(a1 - start));
+    if (a1 < width) {
+      const std::int64_t a2 = cur[ia + 1];
+      bw.put_golomb(static_cast<std::uint64_t>(a2 - a1 - 1));
+      a0 = a2;
+      ia += 2;
     } else {
-      bw.put(kHorizontal.bits, kHorizontal.length);
-      const std::int64_t start = a0 < 0 ? 0 : a0 + 1;
-      bw.put_golomb(static_cast<std::uint64_t>(a1 - start));
-      if (a1 < width) {
-        bw.put_golomb(static_cast<std::uint64_t>(a2 - a1 - 1));
-        a0 = a2;
-      } else {
-        a0 = width;
-      }
+      a0 = width;
     }
   }
 }
@@ -228,15 +298,11 @@ std::vector<std::uint8_t> encode_row_relative(const MaskTransitions& t, int widt
   out.push_back(kModeRowRelative);
   if (width == 0 || height == 0) return out;
   BitWriter bw(out);
-  std::vector<Pos> ref(kSentinels, width);
-  std::vector<Pos> cur;
+  const Pos* ref = t.blank.data();
   for (int y = 0; y < height; ++y) {
-    const auto first = t.positions.begin() + static_cast<std::ptrdiff_t>(t.row_start[y]);
-    const auto last = t.positions.begin() + static_cast<std::ptrdiff_t>(t.row_start[y + 1]);
-    cur.assign(first, last);
-    cur.insert(cur.end(), kSentinels, width);
+    const Pos* cur = t.row(y);
     encode_row_relative_row(bw, ref, cur, width);
-    std::swap(ref, cur);
+    ref = cur;
   }
   bw.flush();
   return out;
@@ -381,7 +447,7 @@ class RowRelativeSource {
       int kind = 0;  // 0 vertical, 1 pass, 2 horizontal
       int delta = 0;
       if (Status s = read_code(kind, delta, at); !s) return s;
-      const RefPair b = find_b1_b2(ref_, ir, a0, colour, w);
+      const RefPair b = find_b1_b2(ref_.data(), ir, a0, colour, w);
       if (kind == 1) {
         if (b.b2 >= w) {
           return error_at(at, "mode 1: pass code with no reference transition left in row " +
@@ -647,8 +713,17 @@ std::vector<std::uint8_t> encode_mask(const std::uint8_t* pixels, int width, int
       throw std::invalid_argument("rle::encode_mask: unknown mode");
   }
   std::vector<std::uint8_t> relative = encode_row_relative(t, width, height);
-  std::vector<std::uint8_t> plain = encode_plain(t, width, height);
-  return plain.size() < relative.size() ? plain : relative;
+  // Mode 0 has a run per transition not at column 0, each at least one byte:
+  // when that bound already loses, skip computing its exact size.
+  std::size_t plain_lower_bound = 2;
+  for (int y = 0; y < height; ++y) {
+    const std::size_t n = t.row_count(y);
+    plain_lower_bound += n - (n > 0 && t.row(y)[0] == 0 ? 1 : 0);
+  }
+  if (plain_lower_bound < relative.size() && plain_size(t, width, height) < relative.size()) {
+    return encode_plain(t, width, height);
+  }
+  return relative;
 }
 
 Status decode_mask(std::span<const std::uint8_t> bytes, int width, int height, std::uint8_t* out,
