@@ -2,6 +2,9 @@
 // as in the seed paper (every cell seen, most by two cameras).
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -72,6 +75,39 @@ TEST(PaperRoom, FarPersonStillSpansSeveralViewPixels) {
   std::printf("cam0, person at (6.9, 6.7): %d x %d view pixels\n", far.width(), far.height());
   EXPECT_GE(far.width(), 8);
   EXPECT_GE(far.height(), 30);
+}
+
+}  // namespace
+}  // namespace pomnet::config
+
+namespace pomnet::config {
+namespace {
+
+// Random byte edits of a real room: every one either loads or gives a
+// message naming the file; none crashes (the sanitizer build checks the rest).
+TEST(PaperRoom, MutatedFilesFailCleanly) {
+  std::ifstream in(kPaperRoom);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string original = ss.str();
+  ASSERT_FALSE(original.empty());
+  std::mt19937 rng(12345);
+  const std::string alphabet = "0123456789-.eE{}[]:,\" \nabcxyz_";
+  int rejected = 0;
+  for (int round = 0; round < 300; ++round) {
+    std::string text = original;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = rng() % text.size();
+      text[at] = alphabet[rng() % alphabet.size()];
+    }
+    auto r = parse_room(text, "mutated.textproto");
+    if (!r.ok()) {
+      ++rejected;
+      EXPECT_EQ(r.error().rfind("mutated.textproto:", 0), 0u) << r.error();
+    }
+  }
+  EXPECT_GT(rejected, 100);
 }
 
 }  // namespace

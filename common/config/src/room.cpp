@@ -196,7 +196,6 @@ bool check_grid(Validator& v, const Scope& room_scope, const Room& room) {
   bool ok = v.finite(g, "origin_x") & v.finite(g, "origin_y");
   ok = v.positive(g, "size_x", true) & v.positive(g, "size_y", true) & v.positive(g, "cell_size", true) & ok;
   if (!ok) return false;
-  const auto grid = geometry::grid_from_config(room.grid());
   const double cells = std::ceil(room.grid().size_x() / room.grid().cell_size() - 1e-9) *
                        std::ceil(room.grid().size_y() / room.grid().cell_size() - 1e-9);
   if (cells > static_cast<double>(kMaxCells)) {
@@ -204,7 +203,6 @@ bool check_grid(Validator& v, const Scope& room_scope, const Room& room) {
                                 std::to_string(kMaxCells));
     return false;
   }
-  (void)grid;
   return true;
 }
 
