@@ -1,0 +1,44 @@
+#pragma once
+// The fusion server on files, without DDS: the simulator's (or any) masks and
+// a UWB log in, the detections CSV that `pomnet eval` scores out. Frames are
+// fed in capture order with arrival = capture time and polled at each frame
+// time, so every run gives byte-identical output.
+//
+// Inputs (the layout `pomnet sim` writes):
+//   masks_dir/<camera id>/<frame, 6 digits>.png   one mask per camera and frame,
+//       nonzero = foreground, the camera's POM view size (or its image size);
+//       a missing file means the camera is absent in that frame
+//   frame_times  CSV "frame,time_ns": the capture time of every frame
+//   uwb_log      CSV "tag,time_ns,x,y,z,sigma" in the RTLS frame (optional);
+//       the room's UWB transform takes it to the room frame, as edge-uwb does
+
+#include <cstdint>
+#include <filesystem>
+#include <ostream>
+
+#include "pomnet/fusion/room_fusion.hpp"
+
+namespace pomnet::fusion {
+
+struct OfflineInput {
+  std::filesystem::path masks_dir;
+  std::filesystem::path frame_times;
+  std::filesystem::path uwb_log;  // empty: no UWB
+};
+
+struct OfflineSummary {
+  std::uint64_t frames = 0;
+  std::uint64_t sets = 0;
+  std::uint64_t detections = 0;
+  std::uint64_t tagged_detections = 0;
+  std::uint64_t missing_masks = 0;
+  std::uint64_t uwb_readings = 0;
+  std::uint64_t total_iterations = 0;
+};
+
+// Writes the detections CSV (metrics::kDetectionsHeader) to `estimates`.
+// Errors name the file and line.
+Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input,
+                                   std::ostream& estimates);
+
+}  // namespace pomnet::fusion

@@ -1,0 +1,123 @@
+#pragma once
+// One room's fusion, without DDS: silhouettes and UWB readings in, one solved
+// frame set out at a time.
+//
+//   add_silhouette  decode the RLE mask into the camera's POM view and hand it
+//                   to the frame aligner (drops counted by reason);
+//   add_uwb         keep the reading in the tag window (readings outside the
+//                   grid plus the room's UWB margin are not used, and counted);
+//   poll / flush    for each ready frame set: the UWB term from each tag's
+//                   reading nearest the set time, POM, detections, and the tag
+//                   of a fresh reading within tag_radius of each detection.
+//
+// Time is a parameter (arrival and poll times), so offline runs on files are
+// deterministic. The counters live in a StatusRegistry (no DDS) that the
+// server's NodeStatus heartbeat publishes.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pomnet/clock.hpp"
+#include "pomnet/config/room.hpp"
+#include "pomnet/dds/status_registry.hpp"
+#include "pomnet/frame_aligner.hpp"
+#include "pomnet/geometry.hpp"
+#include "pomnet/pom/detections.hpp"
+#include "pomnet/pom/solver.hpp"
+#include "pomnet/pom/uwb_term.hpp"
+#include "pomnet/status.hpp"
+#include "pomnet/tag_window.hpp"
+
+namespace pomnet::fusion {
+
+struct SilhouetteIn {
+  std::string camera;
+  TimeNs capture_ns = 0;
+  std::uint64_t frame_number = 0;
+  int width = 0;   // of the coded mask: the camera's view size or its image size
+  int height = 0;
+  std::span<const std::uint8_t> mask;  // pomnet RLE bytes
+};
+
+struct TaggedDetection {
+  pom::Detection detection;
+  std::string tag;     // the fresh tag reading within tag_radius, empty if none
+  std::string person;  // who wears that tag, from the room description
+};
+
+struct SetResult {
+  std::uint64_t set_number = 0;  // per room, from 0
+  TimeNs set_time_ns = 0;        // mean capture time of the set's frames
+  TimeNs latest_capture_ns = 0;  // for the capture-to-publish latency
+  std::vector<double> probability;  // P(occupied) per cell
+  int iterations = 0;
+  bool converged = false;
+  std::vector<std::string> cameras_used;
+  std::vector<std::string> cameras_missing;
+  std::vector<std::string> tags_used;
+  std::vector<TaggedDetection> detections;
+};
+
+struct FusionOptions {
+  pom::SolverOptions solver;
+  // Overrides of the room's fusion parameters (empty: the room's).
+  std::optional<bool> uwb_enabled;
+};
+
+class RoomFusion {
+ public:
+  // The room must be valid (as config::load_room returns it). Counters go to
+  // `status` under names like "dropped_decode_error" and "sets_solved".
+  static Result<std::unique_ptr<RoomFusion>> create(const config::Room& room,
+                                                    dds::StatusRegistry& status,
+                                                    FusionOptions options = {});
+
+  // False when the silhouette is dropped (the reason is counted).
+  bool add_silhouette(const SilhouetteIn& silhouette, TimeNs arrival_ns);
+  // False when the reading is not used (the reason is counted).
+  bool add_uwb(align::TagReading reading);
+
+  // Solves every frame set ready at now_ns, oldest first.
+  std::vector<SetResult> poll(TimeNs now_ns);
+  // Solves every pending set (at the end of a file, or at shutdown).
+  std::vector<SetResult> flush();
+  // When poll() next has work without new input, for a caller that waits.
+  std::optional<TimeNs> next_deadline() const { return aligner_.next_deadline(); }
+
+  const config::Room& room() const { return room_; }
+  const geometry::Grid& grid() const { return grid_; }
+  const std::vector<std::string>& cameras() const { return camera_ids_; }
+  bool uwb_enabled() const { return uwb_enabled_; }
+
+ private:
+  using Mask = std::vector<std::uint8_t>;
+
+  RoomFusion(const config::Room& room, dds::StatusRegistry& status, bool uwb_enabled,
+             std::unique_ptr<pom::Solver> solver);
+  SetResult solve(align::FrameSet<Mask>& set);
+  void associate_tags(const std::vector<align::TagReading>& readings, SetResult& result) const;
+  void drop(const char* reason);
+
+  config::Room room_;
+  dds::StatusRegistry& status_;
+  bool uwb_enabled_;
+  geometry::Grid grid_;
+  std::vector<pom::Point2> centres_;
+  std::vector<std::string> camera_ids_;
+  std::vector<int> view_width_, view_height_, image_width_, image_height_;
+  std::unique_ptr<pom::Solver> solver_;
+  align::FrameAligner<Mask> aligner_;
+  align::TagWindow tags_;
+  std::uint64_t next_set_number_ = 0;
+  // Reused frame to frame.
+  pom::Solution solution_;
+  std::vector<pom::View> views_;
+  std::vector<double> uwb_term_;
+  std::vector<pom::TagReading> uwb_readings_;
+};
+
+}  // namespace pomnet::fusion

@@ -1,0 +1,256 @@
+#include "pomnet/fusion/room_fusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+#include <tuple>
+#include <utility>
+
+#include "pomnet/rle.hpp"
+
+namespace pomnet::fusion {
+namespace {
+
+pom::Params solver_params(const config::Fusion& f) {
+  pom::Params p;
+  p.prior = f.prior();
+  p.sigma2 = f.sigma_image_density();
+  p.unexplained = f.unexplained();
+  p.smoothing = f.smoothing();
+  p.tolerance = f.tolerance();
+  p.stable_iterations = static_cast<int>(f.stable_iterations());
+  p.max_iterations = static_cast<int>(f.max_iterations());
+  p.proba_ignored = f.proba_ignored();
+  return p;
+}
+
+align::AlignerOptions aligner_options(const config::Room& room) {
+  align::AlignerOptions o;
+  for (const auto& c : room.cameras()) o.cameras.push_back(c.id());
+  o.tolerance_ns = seconds_to_ns(room.fusion().align_tolerance());
+  o.deadline_ns = seconds_to_ns(room.fusion().deadline());
+  return o;
+}
+
+std::string person_of(const config::Room& room, const std::string& tag) {
+  for (const auto& t : room.uwb().tags())
+    if (t.id() == tag) return t.person();
+  return {};
+}
+
+}  // namespace
+
+Result<std::unique_ptr<RoomFusion>> RoomFusion::create(const config::Room& room,
+                                                       dds::StatusRegistry& status,
+                                                       FusionOptions options) {
+  if (room.cameras_size() == 0) return Status::error("room '" + room.id() + "' has no cameras");
+  pom::Geometry geometry;
+  try {
+    geometry.rectangles = geometry::pom_rectangles(room);
+  } catch (const std::exception& e) {
+    return Status::error("room '" + room.id() + "': " + e.what());
+  }
+  // The solver takes one view size for every camera.
+  const auto& first = room.cameras(0);
+  for (const auto& c : room.cameras()) {
+    if (c.view_width() != first.view_width() || c.view_height() != first.view_height())
+      return Status::error("room '" + room.id() + "': camera '" + c.id() +
+                           "' has another POM view size than camera '" + first.id() +
+                           "'; the solver needs one view size per room");
+  }
+  geometry.view_width = static_cast<int>(first.view_width());
+  geometry.view_height = static_cast<int>(first.view_height());
+  geometry.nb_cells = geometry.rectangles.empty() ? 0 : static_cast<int>(geometry.rectangles[0].size());
+  auto solver = pom::Solver::create(std::move(geometry), solver_params(room.fusion()), options.solver);
+  if (!solver) return Status::error("room '" + room.id() + "': " + solver.error());
+  const bool uwb = options.uwb_enabled.value_or(room.fusion().uwb_enabled());
+  return std::unique_ptr<RoomFusion>(new RoomFusion(room, status, uwb, std::move(solver).value()));
+}
+
+RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bool uwb_enabled,
+                       std::unique_ptr<pom::Solver> solver)
+    : room_(room),
+      status_(status),
+      uwb_enabled_(uwb_enabled),
+      grid_(geometry::grid_from_config(room.grid())),
+      solver_(std::move(solver)),
+      aligner_(aligner_options(room)),
+      tags_(seconds_to_ns(room.fusion().uwb_window())) {
+  for (int k = 0; k < grid_.count(); ++k) {
+    const auto c = grid_.cell_centre(k);
+    centres_.push_back({c.x(), c.y()});
+  }
+  for (const auto& c : room.cameras()) {
+    camera_ids_.push_back(c.id());
+    view_width_.push_back(static_cast<int>(c.view_width()));
+    view_height_.push_back(static_cast<int>(c.view_height()));
+    image_width_.push_back(static_cast<int>(c.image_width()));
+    image_height_.push_back(static_cast<int>(c.image_height()));
+  }
+  // Every drop reason shows in NodeStatus from the start, at 0.
+  for (const char* reason : {"unknown_camera", "decode_error", "wrong_size", "duplicate", "late",
+                             "out_of_order", "uwb_outside_room", "uwb_invalid"})
+    status_.counter(std::string("dropped_") + reason);
+}
+
+void RoomFusion::drop(const char* reason) { status_.counter(std::string("dropped_") + reason).inc(); }
+
+bool RoomFusion::add_silhouette(const SilhouetteIn& s, TimeNs arrival_ns) {
+  status_.counter("silhouettes_in").inc();
+  const auto index = aligner_.camera_index(s.camera);
+  if (!index) {
+    drop("unknown_camera");
+    return false;
+  }
+  const int vw = view_width_[*index];
+  const int vh = view_height_[*index];
+  // Edges send the POM view; a full-resolution mask is resampled on decode.
+  const bool view_sized = s.width == vw && s.height == vh;
+  const bool image_sized = s.width == image_width_[*index] && s.height == image_height_[*index];
+  if (!view_sized && !image_sized) {
+    drop("wrong_size");
+    status_.add_error("camera '" + s.camera + "' frame " + std::to_string(s.frame_number) + ": " +
+                      std::to_string(s.width) + "x" + std::to_string(s.height) +
+                      " mask, expected " + std::to_string(vw) + "x" + std::to_string(vh));
+    return false;
+  }
+  Mask view(static_cast<std::size_t>(vw) * vh);
+  const Status decoded =
+      view_sized ? rle::decode_mask(s.mask, vw, vh, view.data(), vw)
+                 : rle::decode_mask_resized(s.mask, s.width, s.height, vw, vh, view.data(), vw);
+  if (!decoded) {
+    drop("decode_error");
+    status_.add_error("camera '" + s.camera + "' frame " + std::to_string(s.frame_number) + ": " +
+                      decoded.message);
+    return false;
+  }
+  const auto admission = aligner_.offer(s.camera, s.capture_ns, arrival_ns, std::move(view));
+  if (admission != align::Admission::accepted) {
+    drop(std::string(align::to_string(admission)).c_str());
+    return false;
+  }
+  return true;
+}
+
+bool RoomFusion::add_uwb(align::TagReading r) {
+  status_.counter("uwb_in").inc();
+  if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.sigma) || !(r.sigma > 0)) {
+    drop("uwb_invalid");
+    return false;
+  }
+  const double margin = room_.uwb().margin();
+  const double x0 = grid_.origin_x - margin;
+  const double y0 = grid_.origin_y - margin;
+  const double x1 = grid_.origin_x + grid_.cells_x * grid_.cell_size + margin;
+  const double y1 = grid_.origin_y + grid_.cells_y * grid_.cell_size + margin;
+  if (r.x < x0 || r.x > x1 || r.y < y0 || r.y > y1) {
+    drop("uwb_outside_room");
+    return false;
+  }
+  if (r.person.empty()) r.person = person_of(room_, r.tag);
+  tags_.add(std::move(r));
+  return true;
+}
+
+std::vector<SetResult> RoomFusion::poll(TimeNs now_ns) {
+  std::vector<SetResult> results;
+  for (auto& set : aligner_.poll(now_ns)) results.push_back(solve(set));
+  return results;
+}
+
+std::vector<SetResult> RoomFusion::flush() {
+  std::vector<SetResult> results;
+  for (auto& set : aligner_.flush()) results.push_back(solve(set));
+  return results;
+}
+
+SetResult RoomFusion::solve(align::FrameSet<Mask>& set) {
+  SetResult out;
+  out.set_number = next_set_number_++;
+  out.set_time_ns = set.time_ns;
+  out.latest_capture_ns = set.latest_capture_ns;
+
+  views_.assign(camera_ids_.size(), pom::View::missing());
+  for (std::size_t c = 0; c < camera_ids_.size(); ++c) {
+    if (set.frames[c]) {
+      views_[c] = pom::View::from_mask(set.frames[c]->data());
+      out.cameras_used.push_back(camera_ids_[c]);
+    } else {
+      out.cameras_missing.push_back(camera_ids_[c]);
+    }
+  }
+  status_.counter(set.complete() ? "sets_complete" : "sets_incomplete").inc();
+
+  std::vector<align::TagReading> readings;
+  uwb_term_.clear();
+  if (uwb_enabled_) {
+    readings = tags_.nearest(set.time_ns);
+    uwb_readings_.clear();
+    for (const auto& r : readings) {
+      uwb_readings_.push_back({r.x, r.y, r.sigma});
+      out.tags_used.push_back(r.tag);
+    }
+    if (const Status s = pom::uwb_term(centres_, uwb_readings_,
+                                       {room_.fusion().uwb_alpha(), room_.fusion().uwb_beta()},
+                                       uwb_term_);
+        !s) {
+      status_.counter("uwb_term_errors").inc();
+      status_.add_error("room '" + room_.id() + "' UWB term: " + s.message);
+      uwb_term_.clear();
+      out.tags_used.clear();
+    }
+    tags_.prune(set.time_ns);
+  }
+
+  pom::Frame frame;
+  frame.views = views_;
+  frame.constant_term = uwb_term_;
+  if (const Status s = solver_->solve(frame, solution_); !s) {
+    status_.counter("solve_errors").inc();
+    status_.add_error("room '" + room_.id() + "' set " + std::to_string(out.set_number) + ": " +
+                      s.message);
+    out.probability.assign(centres_.size(), 0.0);
+    return out;
+  }
+  status_.counter("sets_solved").inc();
+  out.probability = solution_.occupancy;
+  out.iterations = solution_.iterations;
+  out.converged = solution_.converged;
+
+  pom::DetectionParams dp;
+  dp.threshold = room_.fusion().detection_threshold();
+  auto detections =
+      pom::extract_detections(out.probability, grid_.cells_x, grid_.cells_y, centres_, dp);
+  if (!detections) {
+    status_.add_error("room '" + room_.id() + "' detections: " + detections.error());
+    return out;
+  }
+  for (auto& d : *detections) out.detections.push_back({d, {}, {}});
+  associate_tags(readings, out);
+  return out;
+}
+
+// Each tag goes to at most one detection and each detection gets at most one
+// tag: the closest pairs within tag_radius first.
+void RoomFusion::associate_tags(const std::vector<align::TagReading>& readings,
+                                SetResult& result) const {
+  const double radius = room_.fusion().tag_radius();
+  std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;  // distance, detection, reading
+  for (std::size_t d = 0; d < result.detections.size(); ++d) {
+    const auto& p = result.detections[d].detection.position;
+    for (std::size_t r = 0; r < readings.size(); ++r) {
+      const double dist = std::hypot(p.x - readings[r].x, p.y - readings[r].y);
+      if (dist <= radius) pairs.emplace_back(dist, d, r);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<bool> detection_taken(result.detections.size()), reading_taken(readings.size());
+  for (const auto& [dist, d, r] : pairs) {
+    if (detection_taken[d] || reading_taken[r]) continue;
+    detection_taken[d] = reading_taken[r] = true;
+    result.detections[d].tag = readings[r].tag;
+    result.detections[d].person = readings[r].person;
+  }
+}
+
+}  // namespace pomnet::fusion

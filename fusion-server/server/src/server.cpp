@@ -1,0 +1,299 @@
+#include "pomnet/fusion/server.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <variant>
+
+#include "Detections.h"
+#include "OccupancyMap.h"
+#include "Silhouette.h"
+#include "UwbReading.h"
+#include "pomnet/dds/endpoint.hpp"
+#include "pomnet/dds/partition.hpp"
+#include "pomnet/dds/status_reporter.hpp"
+#include "pomnet/fusion/convert.hpp"
+
+namespace pomnet::fusion {
+namespace {
+
+// Percentiles over the most recent samples, for the heartbeat's gauges.
+class RecentSamples {
+ public:
+  void add(double v) {
+    if (values_.size() < kKeep) {
+      values_.push_back(v);
+    } else {
+      values_[next_] = v;
+      next_ = (next_ + 1) % kKeep;
+    }
+  }
+  double percentile(double p) const {
+    if (values_.empty()) return 0;
+    std::vector<double> sorted = values_;
+    const auto k = static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1) + 0.5);
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
+    return sorted[k];
+  }
+
+ private:
+  static constexpr std::size_t kKeep = 250;  // ten seconds at 25 fps
+  std::vector<double> values_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
+class FusionServer::Room {
+ public:
+  using Input = std::variant<pomnet::Silhouette, pomnet::UwbReading>;
+
+  Room(dds::Participant& participant, const config::Room& room, const ServerOptions& options,
+       Clock& clock)
+      : options_(options),
+        clock_(clock),
+        fusion_(make_fusion(room, status_, options.fusion)),
+        occupancy_(participant, {.partitions = {dds::partition_for_room(room.id())}, .qos = {}}),
+        detections_(participant, {.partitions = {dds::partition_for_room(room.id())}, .qos = {}}),
+        reporter_(participant, status_,
+                  {.node = options.node_prefix + "/" + room.id(),
+                   .kind = "fusion-server",
+                   .room = room.id(),
+                   .period = options.status_period,
+                   .rate_counter = "sets_published",
+                   .partitions = {}},
+                  clock) {
+    last_arrival_.assign(fusion_->cameras().size(), clock_.now_ns());
+    for (const char* name : {"sets_published", "dropped_queue_full", "publish_failed"})
+      status_.counter(name);
+    status_.set_state("running");
+  }
+
+  ~Room() { stop(); }
+
+  const std::string& id() const { return fusion_->room().id(); }
+  const dds::StatusRegistry& status() const { return status_; }
+  std::uint64_t published() const { return status_.counter_value("sets_published"); }
+
+  void start() {
+    reporter_.start();
+    worker_ = std::thread([this] { run(); });
+  }
+
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);
+      if (stopping_) return;
+      stopping_ = true;
+    }
+    cv_.notify_all();
+    if (worker_.joinable()) worker_.join();
+    status_.set_state("stopped");
+    reporter_.stop();
+  }
+
+  // From a DDS listener thread: copy into the queue and wake the worker.
+  void push(Input input) {
+    {
+      std::lock_guard lock(mutex_);
+      if (queue_.size() >= options_.queue_limit) {
+        queue_.pop_front();
+        status_.counter("dropped_queue_full").inc();
+      }
+      queue_.push_back(std::move(input));
+      status_.set_queue_depth(queue_.size());
+    }
+    cv_.notify_one();
+  }
+
+ private:
+  static std::unique_ptr<RoomFusion> make_fusion(const config::Room& room, dds::StatusRegistry& status,
+                                                 const FusionOptions& options) {
+    auto fusion = RoomFusion::create(room, status, options);
+    if (!fusion) throw std::runtime_error(fusion.error());
+    return std::move(fusion).value();
+  }
+
+  void run() {
+    std::deque<Input> batch;
+    for (;;) {
+      bool stopping = false;
+      {
+        std::unique_lock lock(mutex_);
+        const auto deadline = fusion_->next_deadline();
+        auto ready = [&] { return stopping_ || !queue_.empty(); };
+        if (deadline) {
+          const auto wait = std::chrono::nanoseconds(std::max<TimeNs>(0, *deadline - clock_.now_ns()));
+          cv_.wait_for(lock, wait, ready);
+        } else {
+          cv_.wait_for(lock, std::chrono::milliseconds(200), ready);
+        }
+        batch.swap(queue_);
+        status_.set_queue_depth(0);
+        stopping = stopping_;
+      }
+      for (auto& input : batch) feed(input);
+      batch.clear();
+      const TimeNs now = clock_.now_ns();
+      for (auto& result : fusion_->poll(now)) publish(result);
+      report_silence(now);
+      if (stopping) break;
+    }
+    for (auto& result : fusion_->flush()) publish(result);  // the sets in hand
+  }
+
+  void feed(const Input& input) {
+    const TimeNs now = clock_.now_ns();
+    if (const auto* s = std::get_if<pomnet::Silhouette>(&input)) {
+      if (fusion_->add_silhouette(from_idl(*s), now)) {
+        const auto& cams = fusion_->cameras();
+        const auto it = std::find(cams.begin(), cams.end(), s->camera());
+        last_arrival_[static_cast<std::size_t>(it - cams.begin())] = now;
+      }
+    } else {
+      fusion_->add_uwb(from_idl(std::get<pomnet::UwbReading>(input)));
+    }
+  }
+
+  void publish(const SetResult& result) {
+    const auto map = to_occupancy_map(id(), fusion_->grid(), result);
+    const TimeNs now = clock_.now_ns();
+    const auto detections = to_detections(id(), result, now);
+    const bool map_ok = occupancy_.write(map);
+    const bool detections_ok = detections_.write(detections);
+    const bool ok = map_ok && detections_ok;
+    status_.counter(ok ? "sets_published" : "publish_failed").inc();
+    latency_ms_.add(static_cast<double>(detections.latency_ns()) / 1e6);
+    status_.gauge("latency_ms_p50").set(latency_ms_.percentile(0.5));
+    status_.gauge("latency_ms_p99").set(latency_ms_.percentile(0.99));
+    status_.gauge("iterations").set(result.iterations);
+    status_.gauge("cameras_used").set(static_cast<double>(result.cameras_used.size()));
+    status_.gauge("detections").set(static_cast<double>(result.detections.size()));
+  }
+
+  // A camera silent for longer than options_.silence shows in the state.
+  void report_silence(TimeNs now) {
+    std::string silent;
+    const auto& cams = fusion_->cameras();
+    for (std::size_t c = 0; c < cams.size(); ++c) {
+      const double age = ns_to_seconds(now - last_arrival_[c]);
+      status_.gauge("camera_silence_s." + cams[c]).set(age);
+      if (age * 1000.0 > static_cast<double>(options_.silence.count()))
+        silent += (silent.empty() ? "" : ",") + cams[c];
+    }
+    const std::string state = silent.empty() ? "running" : "degraded: silent cameras " + silent;
+    if (state != last_state_) {
+      status_.set_state(state);
+      if (!silent.empty()) status_.add_error("room '" + id() + "': silent cameras " + silent);
+      last_state_ = state;
+    }
+  }
+
+  const ServerOptions& options_;
+  Clock& clock_;
+  dds::StatusRegistry status_;
+  std::unique_ptr<RoomFusion> fusion_;
+  dds::Writer<pomnet::OccupancyMap> occupancy_;
+  dds::Writer<pomnet::Detections> detections_;
+  dds::StatusReporter reporter_;
+  std::vector<TimeNs> last_arrival_;
+  RecentSamples latency_ms_;
+  std::string last_state_ = "running";
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Input> queue_;
+  bool stopping_ = false;
+  std::thread worker_;
+};
+
+// The two readers, shared by all rooms; they dispatch by the sample's room.
+class FusionServer::Inputs {
+ public:
+  Inputs(dds::Participant& participant, std::vector<std::unique_ptr<Room>>& rooms,
+         dds::StatusCounter& ignored)
+      : rooms_(rooms),
+        ignored_(ignored),
+        silhouettes_(participant, {.partitions = partitions(rooms), .qos = {}},
+                     [this](const pomnet::Silhouette& s) { dispatch(s.room(), s); }),
+        uwb_(participant, {.partitions = partitions(rooms), .qos = {}},
+             [this](const pomnet::UwbReading& r) { dispatch(r.room(), r); }) {}
+
+ private:
+  static std::vector<std::string> partitions(const std::vector<std::unique_ptr<Room>>& rooms) {
+    std::vector<std::string> ids;
+    for (const auto& r : rooms) ids.push_back(r->id());
+    return dds::partitions_for_rooms(ids);
+  }
+
+  template <typename Sample>
+  void dispatch(const std::string& room, const Sample& sample) {
+    for (auto& r : rooms_) {
+      if (r->id() == room) {
+        r->push(sample);
+        return;
+      }
+    }
+    ignored_.inc();  // a room this server does not serve
+  }
+
+  std::vector<std::unique_ptr<Room>>& rooms_;
+  dds::StatusCounter& ignored_;
+  dds::Reader<pomnet::Silhouette> silhouettes_;
+  dds::Reader<pomnet::UwbReading> uwb_;
+};
+
+FusionServer::FusionServer(dds::Participant& participant, const std::vector<config::Room>& rooms,
+                           ServerOptions options, Clock& clock)
+    : options_(std::move(options)) {
+  for (const auto& room : rooms) {
+    try {
+      rooms_.push_back(std::make_unique<Room>(participant, room, options_, clock));
+    } catch (const std::exception& e) {
+      throw std::runtime_error("room '" + room.id() + "': " + e.what());
+    }
+  }
+  status_.set_state("running");
+  reporter_ = std::make_unique<dds::StatusReporter>(
+      participant, status_,
+      dds::StatusReporterOptions{.node = options_.node_prefix,
+                                 .kind = "fusion-server",
+                                 .room = {},
+                                 .period = options_.status_period,
+                                 .rate_counter = {},
+                                 .partitions = {}},
+      clock);
+  status_.gauge("rooms").set(static_cast<double>(rooms_.size()));
+  inputs_ = std::make_unique<Inputs>(participant, rooms_, status_.counter("ignored_other_room"));
+}
+
+FusionServer::~FusionServer() { stop(); }
+
+void FusionServer::start() {
+  for (auto& r : rooms_) r->start();
+  reporter_->start();
+}
+
+void FusionServer::stop() {
+  inputs_.reset();  // no more input
+  for (auto& r : rooms_) r->stop();
+  status_.set_state("stopped");
+  if (reporter_) reporter_->stop();
+}
+
+std::size_t FusionServer::room_count() const { return rooms_.size(); }
+
+const dds::StatusRegistry& FusionServer::room_status(std::size_t i) const { return rooms_.at(i)->status(); }
+
+std::uint64_t FusionServer::sets_published() const {
+  std::uint64_t n = 0;
+  for (const auto& r : rooms_) n += r->published();
+  return n;
+}
+
+}  // namespace pomnet::fusion

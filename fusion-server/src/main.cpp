@@ -1,0 +1,238 @@
+// pomnet-fusion-server: aligns cameras and UWB by capture time, solves POM
+// with the UWB term and publishes occupancy maps and detections, for one or
+// more rooms; or, with --offline, does the same on files without DDS.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <spdlog/spdlog.h>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pomnet/config/room.hpp"
+#include "pomnet/dds/logging.hpp"
+#include "pomnet/dds/participant.hpp"
+#include "pomnet/dds/shutdown.hpp"
+#include "pomnet/fusion/offline.hpp"
+#include "pomnet/fusion/server.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: pomnet-fusion-server --room FILE [--room FILE ...] [options]
+       pomnet-fusion-server --offline --room FILE --sim-dir DIR --estimates OUT.csv [options]
+
+Aligns the silhouettes of each room's cameras by capture time, takes each UWB
+tag's reading nearest the frame set's time, solves POM with the UWB term and
+publishes pomnet/occupancy and pomnet/detections per frame set, in the room's
+DDS partition. Every room is solved on its own thread; a room it does not
+serve is ignored. NodeStatus heartbeats: fusion-server/<room> per room and
+fusion-server for the process.
+
+Rooms and solver:
+  --room FILE           room description (protobuf text); repeat for more rooms
+  --solver fast|naive   POM implementation (default fast)
+  --threads N           threads per room for the cameras of one set (default 1)
+  --no-uwb              camera-only POM, whatever the room files say
+  --node-name NAME      prefix of the NodeStatus node names (default fusion-server)
+  --duration S          stop by itself after S seconds (default: run until SIGINT/SIGTERM)
+
+DDS:
+)";
+
+constexpr const char* kUsageTail = R"(
+Offline mode (no DDS; deterministic, byte-identical output on every run):
+  --offline             run on files instead of DDS (exactly one --room)
+  --sim-dir DIR         a `pomnet sim` output folder: DIR/masks, DIR/frames.csv, DIR/uwb.csv
+  --masks DIR           masks, DIR/<camera>/<frame 6 digits>.png (overrides --sim-dir)
+  --frame-times FILE    CSV frame,time_ns (overrides --sim-dir)
+  --uwb FILE            UWB log CSV tag,time_ns,x,y,z,sigma (overrides --sim-dir)
+  --estimates FILE      where to write the detections CSV (frame,time_ns,x,y,p,tag)
+
+Other:
+  --log-level LEVEL     trace, debug, info, warn, error (default info)
+  -h, --help            this text
+
+Exit codes: 0 stopped cleanly (signal, --duration, or offline run done);
+1 a room file, input file or DDS setup failed (one line says which);
+2 bad usage.
+)";
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "pomnet-fusion-server: %s (see --help)\n", message.c_str());
+  return 2;
+}
+
+struct Args {
+  std::vector<std::string> rooms;
+  pomnet::dds::ParticipantOptions participant;
+  pomnet::fusion::ServerOptions server;
+  std::optional<double> duration_s;
+  spdlog::level::level_enum log_level = spdlog::level::info;
+  bool offline = false;
+  std::string sim_dir, masks, frame_times, uwb, estimates;
+};
+
+// Returns 0 to go on, otherwise the exit code.
+std::optional<int> parse(int argc, char** argv, Args& a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      std::cout << kUsage << pomnet::dds::kParticipantOptionsHelp << kUsageTail;
+      return 0;
+    }
+    if (arg == "--offline" || arg == "--no-uwb") {
+      if (arg == "--offline") a.offline = true;
+      if (arg == "--no-uwb") a.server.fusion.uwb_enabled = false;
+      continue;
+    }
+    try {
+      if (const int used = pomnet::dds::parse_participant_option(argc, argv, i, a.participant)) {
+        i += used - 1;
+        continue;
+      }
+    } catch (const std::exception& e) {
+      return usage_error(e.what());
+    }
+    if (i + 1 >= argc) return usage_error("unknown option or missing value: " + std::string(arg));
+    const std::string value = argv[++i];
+    if (arg == "--room") {
+      a.rooms.push_back(value);
+    } else if (arg == "--solver") {
+      auto kind = pomnet::pom::parse_solver_kind(value);
+      if (!kind) return usage_error(kind.error());
+      a.server.fusion.solver.kind = *kind;
+    } else if (arg == "--threads") {
+      const int n = std::atoi(value.c_str());
+      if (n < 1) return usage_error("--threads needs a positive number");
+      a.server.fusion.solver.threads = n;
+    } else if (arg == "--node-name") {
+      a.server.node_prefix = value;
+    } else if (arg == "--duration") {
+      char* end = nullptr;
+      const double s = std::strtod(value.c_str(), &end);
+      if (end == value.c_str() || *end != '\0' || !(s > 0)) return usage_error("--duration needs seconds > 0");
+      a.duration_s = s;
+    } else if (arg == "--log-level") {
+      const auto level = pomnet::dds::parse_log_level(value);
+      if (!level) return usage_error("unknown log level '" + value + "'");
+      a.log_level = *level;
+    } else if (arg == "--sim-dir") {
+      a.sim_dir = value;
+    } else if (arg == "--masks") {
+      a.masks = value;
+    } else if (arg == "--frame-times") {
+      a.frame_times = value;
+    } else if (arg == "--uwb") {
+      a.uwb = value;
+    } else if (arg == "--estimates") {
+      a.estimates = value;
+    } else {
+      return usage_error("unknown option '" + std::string(arg) + "'");
+    }
+  }
+  if (a.rooms.empty()) return usage_error("give at least one --room");
+  return std::nullopt;
+}
+
+std::optional<std::vector<pomnet::config::Room>> load_rooms(const std::vector<std::string>& files) {
+  std::vector<pomnet::config::Room> rooms;
+  for (const auto& f : files) {
+    auto room = pomnet::config::load_room(f);
+    if (!room) {
+      std::fprintf(stderr, "pomnet-fusion-server: %s\n", room.error().c_str());
+      return std::nullopt;
+    }
+    for (const auto& r : rooms) {
+      if (r.id() == room->id()) {
+        std::fprintf(stderr, "pomnet-fusion-server: %s: room '%s' is already served (from another file)\n",
+                     f.c_str(), r.id().c_str());
+        return std::nullopt;
+      }
+    }
+    rooms.push_back(std::move(room).value());
+  }
+  return rooms;
+}
+
+int run_offline(const Args& a, const pomnet::config::Room& room) {
+  pomnet::fusion::OfflineInput input;
+  const std::filesystem::path sim(a.sim_dir);
+  input.masks_dir = !a.masks.empty() ? std::filesystem::path(a.masks) : sim / "masks";
+  input.frame_times = !a.frame_times.empty() ? std::filesystem::path(a.frame_times) : sim / "frames.csv";
+  if (!a.uwb.empty()) input.uwb_log = a.uwb;
+  else if (!a.sim_dir.empty() && std::filesystem::exists(sim / "uwb.csv")) input.uwb_log = sim / "uwb.csv";
+  if (a.sim_dir.empty() && (a.masks.empty() || a.frame_times.empty()))
+    return usage_error("--offline needs --sim-dir, or --masks and --frame-times");
+  if (a.estimates.empty()) return usage_error("--offline needs --estimates FILE");
+
+  pomnet::dds::StatusRegistry status;
+  auto fusion = pomnet::fusion::RoomFusion::create(room, status, a.server.fusion);
+  if (!fusion) {
+    std::fprintf(stderr, "pomnet-fusion-server: %s\n", fusion.error().c_str());
+    return 1;
+  }
+  std::ofstream out(a.estimates);
+  if (!out) {
+    std::fprintf(stderr, "pomnet-fusion-server: %s: cannot write\n", a.estimates.c_str());
+    return 1;
+  }
+  const auto summary = pomnet::fusion::run_offline(**fusion, input, out);
+  if (!summary) {
+    std::fprintf(stderr, "pomnet-fusion-server: %s\n", summary.error().c_str());
+    return 1;
+  }
+  const auto& s = *summary;
+  std::printf("offline %s: %llu frames, %llu sets, %llu detections (%llu with a tag), %llu UWB readings, "
+              "%llu missing masks, %.1f iterations per set (uwb %s)\n",
+              room.id().c_str(), static_cast<unsigned long long>(s.frames),
+              static_cast<unsigned long long>(s.sets), static_cast<unsigned long long>(s.detections),
+              static_cast<unsigned long long>(s.tagged_detections),
+              static_cast<unsigned long long>(s.uwb_readings),
+              static_cast<unsigned long long>(s.missing_masks),
+              s.sets ? static_cast<double>(s.total_iterations) / static_cast<double>(s.sets) : 0.0,
+              (*fusion)->uwb_enabled() ? "on" : "off");
+  for (const auto& [name, value] : status.snapshot().counters)
+    if (name.rfind("dropped_", 0) == 0 && value > 0)
+      std::printf("  %s: %llu\n", name.c_str(), static_cast<unsigned long long>(value));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (const auto code = parse(argc, argv, args)) return *code;
+  const auto rooms = load_rooms(args.rooms);
+  if (!rooms) return 1;
+  if (args.offline) {
+    if (rooms->size() != 1) return usage_error("--offline takes exactly one --room");
+    return run_offline(args, rooms->front());
+  }
+
+  pomnet::dds::init_logging("fusion-server", args.log_level);
+  auto& stop = pomnet::dds::ShutdownSignal::install();
+  try {
+    pomnet::dds::Participant participant(args.participant);
+    pomnet::fusion::FusionServer server(participant, *rooms, args.server);
+    server.start();
+    std::string names;
+    for (const auto& r : *rooms) names += (names.empty() ? "" : ", ") + r.id();
+    spdlog::info("serving {} room(s): {} (domain {})", rooms->size(), names, participant.domain_id());
+    const auto until = args.duration_s
+                           ? std::optional(std::chrono::steady_clock::now() +
+                                           std::chrono::milliseconds(static_cast<long>(*args.duration_s * 1000)))
+                           : std::nullopt;
+    while (!stop.wait_for(std::chrono::milliseconds(100))) {
+      if (until && std::chrono::steady_clock::now() >= *until) break;
+    }
+    server.stop();
+    spdlog::info("stopped after {} published sets", server.sets_published());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pomnet-fusion-server: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

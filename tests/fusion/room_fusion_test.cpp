@@ -1,0 +1,204 @@
+#include "pomnet/fusion/room_fusion.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "pomnet/rle.hpp"
+
+namespace pomnet::fusion {
+namespace {
+
+constexpr TimeNs ms(double v) { return static_cast<TimeNs>(v * 1e6); }
+
+// A 4 x 4 m room, 25 cm cells, two cameras in opposite corners, 160x120 views.
+constexpr const char* kRoom = R"(
+id: "test-room"
+grid { size_x: 4 size_y: 4 cell_size: 0.25 }
+cameras {
+  id: "a" image_width: 320 image_height: 240 view_width: 160 view_height: 120
+  intrinsics { fx: 220 fy: 220 cx: 159.5 cy: 119.5 }
+  pose { position { x: -0.2 y: -0.2 z: 2.2 } look_at { x: 2 y: 2 z: 0.8 } }
+}
+cameras {
+  id: "b" image_width: 320 image_height: 240 view_width: 160 view_height: 120
+  intrinsics { fx: 220 fy: 220 cx: 159.5 cy: 119.5 }
+  pose { position { x: 4.2 y: -0.2 z: 2.2 } look_at { x: 2 y: 2 z: 0.8 } }
+}
+uwb { tags { id: "7" person: "alice" } tags { id: "8" person: "bob" } }
+fusion { align_tolerance: 0.02 deadline: 0.1 }
+)";
+
+config::Room test_room() {
+  auto room = config::parse_room(kRoom, "test-room.textproto");
+  EXPECT_TRUE(room.ok()) << room.error();
+  return *room;
+}
+
+// The ideal mask of people standing at `people` in camera c: the union of
+// their POM rectangles, as the model assumes.
+std::vector<std::uint8_t> ideal_mask(const config::Room& room, int camera,
+                                     const std::vector<Eigen::Vector2d>& people) {
+  const auto cam = geometry::CameraModel::from_config(room.cameras(camera));
+  EXPECT_TRUE(cam.ok());
+  const int w = cam->view_width();
+  const int h = cam->view_height();
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+  for (const auto& p : people) {
+    const PomRect r = geometry::person_rectangle(*cam, p);
+    if (!r.visible()) continue;
+    for (int y = r.ymin; y <= r.ymax; ++y)
+      for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
+  }
+  return mask;
+}
+
+struct Feeder {
+  RoomFusion& fusion;
+  std::vector<std::vector<std::uint8_t>> keep;  // RLE bytes outlive the call
+
+  bool send(const std::string& camera, TimeNs t, const std::vector<std::uint8_t>& mask, int w = 160,
+            int h = 120) {
+    keep.push_back(rle::encode_mask(mask.data(), w, h, w));
+    SilhouetteIn s;
+    s.camera = camera;
+    s.capture_ns = t;
+    s.width = w;
+    s.height = h;
+    s.mask = keep.back();
+    return fusion.add_silhouette(s, t + ms(2));
+  }
+};
+
+class RoomFusionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    room_ = test_room();
+    auto f = RoomFusion::create(room_, status_);
+    ASSERT_TRUE(f.ok()) << f.error();
+    fusion_ = std::move(f).value();
+  }
+
+  std::vector<SetResult> one_set(const std::vector<Eigen::Vector2d>& people, TimeNs t) {
+    Feeder feed{*fusion_, {}};
+    EXPECT_TRUE(feed.send("a", t, ideal_mask(room_, 0, people)));
+    EXPECT_TRUE(feed.send("b", t + ms(3), ideal_mask(room_, 1, people)));
+    return fusion_->poll(t + ms(5));
+  }
+
+  config::Room room_;
+  dds::StatusRegistry status_;
+  std::unique_ptr<RoomFusion> fusion_;
+};
+
+TEST_F(RoomFusionTest, FindsOnePersonWhereTheMasksPutHer) {
+  const Eigen::Vector2d alice(1.6, 2.4);
+  const auto sets = one_set({alice}, ms(1000));
+  ASSERT_EQ(sets.size(), 1u);
+  const auto& s = sets[0];
+  EXPECT_EQ(s.cameras_used, (std::vector<std::string>{"a", "b"}));
+  EXPECT_TRUE(s.cameras_missing.empty());
+  ASSERT_EQ(s.detections.size(), 1u);
+  const auto& d = s.detections[0].detection;
+  EXPECT_LT(std::hypot(d.position.x - alice.x(), d.position.y - alice.y()), 0.25);
+  EXPECT_GT(d.peak_probability, 0.5);
+  EXPECT_TRUE(s.detections[0].tag.empty());  // no UWB reading
+  EXPECT_GT(s.iterations, 0);
+  EXPECT_EQ(status_.counter_value("sets_solved"), 1u);
+}
+
+TEST_F(RoomFusionTest, AFreshTagReadingNamesTheDetection) {
+  const Eigen::Vector2d alice(1.6, 2.4), bob(3.1, 0.9);
+  ASSERT_TRUE(fusion_->add_uwb({"7", {}, ms(990), 1.7, 2.3, 1.0, 0.2}));
+  ASSERT_TRUE(fusion_->add_uwb({"8", {}, ms(1010), 3.0, 1.0, 1.0, 0.2}));
+  const auto sets = one_set({alice, bob}, ms(1000));
+  ASSERT_EQ(sets.size(), 1u);
+  ASSERT_EQ(sets[0].detections.size(), 2u);
+  for (const auto& d : sets[0].detections) {
+    const bool is_alice = std::hypot(d.detection.position.x - alice.x(), d.detection.position.y - alice.y()) < 0.3;
+    EXPECT_EQ(d.tag, is_alice ? "7" : "8");
+    EXPECT_EQ(d.person, is_alice ? "alice" : "bob");
+  }
+  EXPECT_EQ(sets[0].tags_used.size(), 2u);
+}
+
+TEST_F(RoomFusionTest, AStaleTagReadingIsNotUsed) {
+  ASSERT_TRUE(fusion_->add_uwb({"7", {}, ms(100), 1.6, 2.4, 1.0, 0.2}));  // 0.9 s old
+  const auto sets = one_set({{1.6, 2.4}}, ms(1000));
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_TRUE(sets[0].tags_used.empty());
+  ASSERT_EQ(sets[0].detections.size(), 1u);
+  EXPECT_TRUE(sets[0].detections[0].tag.empty());
+}
+
+TEST_F(RoomFusionTest, AMissingCameraIsSolvedAtTheDeadlineAndSaid) {
+  Feeder feed{*fusion_, {}};
+  ASSERT_TRUE(feed.send("a", ms(1000), ideal_mask(room_, 0, {{1.6, 2.4}})));
+  EXPECT_TRUE(fusion_->poll(ms(1050)).empty());
+  const auto sets = fusion_->poll(ms(1103));
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].cameras_used, (std::vector<std::string>{"a"}));
+  EXPECT_EQ(sets[0].cameras_missing, (std::vector<std::string>{"b"}));
+  EXPECT_EQ(status_.counter_value("sets_incomplete"), 1u);
+}
+
+TEST_F(RoomFusionTest, BadSilhouettesAreDroppedAndCounted) {
+  Feeder feed{*fusion_, {}};
+  const auto empty = std::vector<std::uint8_t>(160 * 120, 0);
+  EXPECT_FALSE(feed.send("nope", ms(1000), empty));
+  EXPECT_EQ(status_.counter_value("dropped_unknown_camera"), 1u);
+
+  EXPECT_FALSE(feed.send("a", ms(1000), std::vector<std::uint8_t>(100 * 100, 0), 100, 100));
+  EXPECT_EQ(status_.counter_value("dropped_wrong_size"), 1u);
+
+  SilhouetteIn corrupt;
+  corrupt.camera = "a";
+  corrupt.capture_ns = ms(1000);
+  corrupt.width = 160;
+  corrupt.height = 120;
+  const std::vector<std::uint8_t> garbage{0x00, 0xff, 0xff};  // truncated varint
+  corrupt.mask = garbage;
+  EXPECT_FALSE(fusion_->add_silhouette(corrupt, ms(1001)));
+  EXPECT_EQ(status_.counter_value("dropped_decode_error"), 1u);
+
+  EXPECT_TRUE(feed.send("a", ms(1000), empty));
+  EXPECT_FALSE(feed.send("a", ms(1000), empty));
+  EXPECT_EQ(status_.counter_value("dropped_duplicate"), 1u);
+
+  // Full-resolution masks are accepted and resampled to the view.
+  EXPECT_TRUE(feed.send("b", ms(1000), std::vector<std::uint8_t>(320 * 240, 0), 320, 240));
+  EXPECT_EQ(fusion_->poll(ms(1001)).size(), 1u);
+  EXPECT_FALSE(feed.send("b", ms(1001), empty));
+  EXPECT_EQ(status_.counter_value("dropped_late"), 1u);
+}
+
+TEST_F(RoomFusionTest, UwbOutsideTheRoomOrInvalidIsNotUsed) {
+  EXPECT_FALSE(fusion_->add_uwb({"7", {}, ms(1000), 9.0, 1.0, 1.0, 0.2}));
+  EXPECT_FALSE(fusion_->add_uwb({"7", {}, ms(1000), std::nan(""), 1.0, 1.0, 0.2}));
+  EXPECT_FALSE(fusion_->add_uwb({"7", {}, ms(1000), 1.0, 1.0, 1.0, 0.0}));
+  EXPECT_EQ(status_.counter_value("dropped_uwb_outside_room"), 1u);
+  EXPECT_EQ(status_.counter_value("dropped_uwb_invalid"), 2u);
+  EXPECT_TRUE(fusion_->add_uwb({"7", {}, ms(1000), 4.3, -0.3, 1.0, 0.2}));  // inside the margin
+}
+
+TEST_F(RoomFusionTest, FusionOffIgnoresTags) {
+  dds::StatusRegistry status;
+  FusionOptions options;
+  options.uwb_enabled = false;
+  auto f = RoomFusion::create(room_, status, options);
+  ASSERT_TRUE(f.ok());
+  (*f)->add_uwb({"7", {}, ms(1000), 1.6, 2.4, 1.0, 0.2});
+  Feeder feed{**f, {}};
+  feed.send("a", ms(1000), ideal_mask(room_, 0, {{1.6, 2.4}}));
+  feed.send("b", ms(1000), ideal_mask(room_, 1, {{1.6, 2.4}}));
+  const auto sets = (*f)->poll(ms(1001));
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_TRUE(sets[0].tags_used.empty());
+  ASSERT_EQ(sets[0].detections.size(), 1u);
+  EXPECT_TRUE(sets[0].detections[0].tag.empty());
+}
+
+}  // namespace
+}  // namespace pomnet::fusion
