@@ -13,26 +13,10 @@ namespace {
 
 constexpr TimeNs ms(double v) { return static_cast<TimeNs>(v * 1e6); }
 
-// A 4 x 4 m room, 25 cm cells, two cameras in opposite corners, 160x120 views.
-constexpr const char* kRoom = R"(
-id: "test-room"
-grid { size_x: 4 size_y: 4 cell_size: 0.25 }
-cameras {
-  id: "a" image_width: 320 image_height: 240 view_width: 160 view_height: 120
-  intrinsics { fx: 220 fy: 220 cx: 159.5 cy: 119.5 }
-  pose { position { x: -0.2 y: -0.2 z: 2.2 } look_at { x: 2 y: 2 z: 0.8 } }
-}
-cameras {
-  id: "b" image_width: 320 image_height: 240 view_width: 160 view_height: 120
-  intrinsics { fx: 220 fy: 220 cx: 159.5 cy: 119.5 }
-  pose { position { x: 4.2 y: -0.2 z: 2.2 } look_at { x: 2 y: 2 z: 0.8 } }
-}
-uwb { tags { id: "7" person: "alice" } tags { id: "8" person: "bob" } }
-fusion { align_tolerance: 0.02 deadline: 0.1 }
-)";
-
+// tests/data/test-room.textproto: a 4 x 4 m room, 25 cm cells, cameras "a"
+// and "b" in opposite corners with 160x120 views, tags 7 (alice), 8 (bob).
 config::Room test_room() {
-  auto room = config::parse_room(kRoom, "test-room.textproto");
+  auto room = config::load_room(POMNET_SOURCE_DIR "/tests/data/test-room.textproto");
   EXPECT_TRUE(room.ok()) << room.error();
   return *room;
 }
