@@ -198,8 +198,8 @@ Codec png_codec(const std::string& name, std::vector<int> params) {
 struct Figures {
   std::string name;
   double bytes_per_frame = 0;
-  double encode_us = 0;  // per frame, median over repetitions
-  double decode_us = 0;
+  std::vector<double> encode_us;  // per frame, one entry per repetition
+  std::vector<double> decode_us;
   bool round_trip = true;
 };
 
@@ -208,32 +208,48 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-Figures measure(const Codec& codec, const std::vector<cv::Mat>& frames, int reps) {
-  Figures f;
-  f.name = codec.name;
-  std::vector<Bytes> encoded(frames.size());
-  std::vector<double> enc, dec;
-  for (int r = 0; r < reps; ++r) {
-    const double t0 = cpu_us();
-    for (std::size_t i = 0; i < frames.size(); ++i) encoded[i] = codec.encode(frames[i]);
-    enc.push_back((cpu_us() - t0) / static_cast<double>(frames.size()));
-  }
+// Runs every codec once per repetition, in turn, so that all of them see the
+// same machine conditions; ratios are then taken repetition by repetition.
+std::vector<Figures> measure(const std::vector<Codec>& codecs, const std::vector<cv::Mat>& frames,
+                             int reps) {
+  std::vector<Figures> figures(codecs.size());
+  std::vector<std::vector<Bytes>> encoded(codecs.size(), std::vector<Bytes>(frames.size()));
   std::vector<cv::Mat> out;
   for (const auto& fr : frames) out.emplace_back(fr.size(), CV_8UC1);
+  const auto n = static_cast<double>(frames.size());
   for (int r = 0; r < reps; ++r) {
-    const double t0 = cpu_us();
-    for (std::size_t i = 0; i < frames.size(); ++i) f.round_trip &= codec.decode(encoded[i], out[i]);
-    dec.push_back((cpu_us() - t0) / static_cast<double>(frames.size()));
+    for (std::size_t c = 0; c < codecs.size(); ++c) {
+      Figures& f = figures[c];
+      const double t0 = cpu_us();
+      for (std::size_t i = 0; i < frames.size(); ++i) encoded[c][i] = codecs[c].encode(frames[i]);
+      const double t1 = cpu_us();
+      for (std::size_t i = 0; i < frames.size(); ++i) {
+        f.round_trip &= codecs[c].decode(encoded[c][i], out[i]);
+      }
+      const double t2 = cpu_us();
+      f.encode_us.push_back((t1 - t0) / n);
+      f.decode_us.push_back((t2 - t1) / n);
+      if (r == 0) {
+        double total = 0;
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+          total += static_cast<double>(encoded[c][i].size());
+          f.round_trip &= cv::countNonZero(out[i] != frames[i]) == 0;
+        }
+        f.name = codecs[c].name;
+        f.bytes_per_frame = total / n;
+      }
+    }
   }
-  double total = 0;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    total += static_cast<double>(encoded[i].size());
-    f.round_trip &= cv::countNonZero(out[i] != frames[i]) == 0;
+  return figures;
+}
+
+// Median over repetitions of slow[r] / fast[r].
+double speed_ratio(const std::vector<double>& slow, const std::vector<double>& fast) {
+  std::vector<double> ratios;
+  for (std::size_t r = 0; r < slow.size() && r < fast.size(); ++r) {
+    ratios.push_back(slow[r] / fast[r]);
   }
-  f.bytes_per_frame = total / static_cast<double>(frames.size());
-  f.encode_us = median(enc);
-  f.decode_us = median(dec);
-  return f;
+  return median(ratios);
 }
 
 // Resized decode (straight to the POM view size) for information.
@@ -280,17 +296,17 @@ SetResult run_set(const std::string& title, const std::vector<cv::Mat>& frames, 
       png_codec("PNG bilevel level 9", {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_BILEVEL, 1}),
       {"raw bit-packed", bitpack, bitunpack},
   };
-  std::printf("%-26s %14s %14s %14s %6s\n", "codec", "bytes/frame", "encode us", "decode us", "ok");
-  std::vector<Figures> all;
-  for (const auto& c : codecs) {
-    const Figures f = measure(c, frames, reps);
-    std::printf("%-26s %14.1f %14.2f %14.2f %6s\n", f.name.c_str(), f.bytes_per_frame, f.encode_us,
-                f.decode_us, f.round_trip ? "yes" : "NO");
-    all.push_back(f);
+  const std::vector<Figures> all = measure(codecs, frames, reps);
+  std::printf("%-26s %12s %12s %12s %14s %5s\n", "codec", "bytes/frame", "encode us", "decode us",
+              "enc vs RLE", "ok");
+  for (const Figures& f : all) {
+    std::printf("%-26s %12.1f %12.2f %12.2f %13.1fx %5s\n", f.name.c_str(), f.bytes_per_frame,
+                median(f.encode_us), median(f.decode_us), speed_ratio(f.encode_us, all[0].encode_us),
+                f.round_trip ? "yes" : "NO");
   }
   const cv::Size view(frames[0].cols / 4 > 0 ? frames[0].cols / 4 : 1,
                       frames[0].rows / 4 > 0 ? frames[0].rows / 4 : 1);
-  std::printf("%-26s %14s %14s %14.2f\n",
+  std::printf("%-26s %12s %12s %12.2f\n",
               ("RLE decode to " + std::to_string(view.width) + "x" + std::to_string(view.height)).c_str(),
               "", "", measure_resized(frames, view, reps));
   return {all[0], all[3], all[4]};
@@ -331,7 +347,6 @@ int main(int argc, char** argv) {
       "bench_rle: OpenCV %s, one thread; times are thread CPU microseconds per frame\n",
       CV_VERSION);
 
-  bool all_met = true;
   const std::vector<cv::Mat> reference = load_reference(images);
   if (reference.empty()) {
     std::printf("\n== reference views: none found in %s, skipped ==\n", images.string().c_str());
@@ -342,9 +357,9 @@ int main(int argc, char** argv) {
             std::to_string(r.rle.bytes_per_frame) + " vs " + std::to_string(r.png_default.bytes_per_frame));
     verdict("RLE no larger than PNG (level 9)", r.rle.bytes_per_frame <= r.png_best.bytes_per_frame,
             std::to_string(r.rle.bytes_per_frame) + " vs " + std::to_string(r.png_best.bytes_per_frame));
-    verdict("RLE encode >= 10x faster than PNG (default)",
-            r.png_default.encode_us >= 10 * r.rle.encode_us,
-            std::to_string(r.png_default.encode_us / r.rle.encode_us) + "x");
+    const double ratio = speed_ratio(r.png_default.encode_us, r.rle.encode_us);
+    verdict("RLE encode >= 10x faster than PNG (default)", ratio >= 10,
+            std::to_string(ratio) + "x");
   }
 
   std::mt19937 rng(20240611);
@@ -360,14 +375,15 @@ int main(int argc, char** argv) {
   std::printf("targets on the 640x480 silhouettes (issue 2):\n");
   const bool small_default = s.rle.bytes_per_frame <= s.png_default.bytes_per_frame;
   const bool small_best = s.rle.bytes_per_frame <= s.png_best.bytes_per_frame;
-  const bool fast = s.png_default.encode_us >= 10 * s.rle.encode_us;
+  const double ratio = speed_ratio(s.png_default.encode_us, s.rle.encode_us);
+  const bool fast = ratio >= 10;
   verdict("RLE no larger than PNG (default)", small_default,
           std::to_string(s.rle.bytes_per_frame) + " vs " + std::to_string(s.png_default.bytes_per_frame));
   verdict("RLE no larger than PNG (level 9)", small_best,
           std::to_string(s.rle.bytes_per_frame) + " vs " + std::to_string(s.png_best.bytes_per_frame));
   verdict("RLE encode >= 10x faster than PNG (default, the fastest PNG)", fast,
-          std::to_string(s.png_default.encode_us / s.rle.encode_us) + "x");
-  all_met = small_default && small_best && fast && s.rle.round_trip;
+          std::to_string(ratio) + "x");
+  const bool all_met = small_default && small_best && fast && s.rle.round_trip;
   std::printf("%s\n", all_met ? "all silhouette targets met" : "some silhouette targets NOT met");
   return 0;
 }

@@ -63,12 +63,15 @@ std::uint64_t foreground_bits64(const std::uint8_t* p) {
 #endif
 }
 
-// Appends the row's transitions, then kSentinels copies of w; returns the count.
+constexpr std::size_t kScanSlack = 8;  // entries written past the last transition
+
+// Writes the row's transitions to dst and returns their count; dst must have
+// room for w + kScanSlack entries (entries past the count are scratch).
 // Works on 64-pixel words: the transitions are the bits where a pixel differs
-// from its left neighbour, so a word costs a few instructions plus one per
-// transition, with no data-dependent branch per pixel.
-std::size_t append_row_transitions(const std::uint8_t* row, std::size_t w, std::vector<Pos>& out) {
-  const std::size_t before = out.size();
+// from its left neighbour. A word with up to 8 of them is stored with no
+// data-dependent branch (8 stores, the unused ones overwritten later).
+std::size_t row_transitions(const std::uint8_t* row, std::size_t w, Pos* dst) {
+  Pos* const first = dst;
   std::uint64_t carry = 0;  // the colour of the pixel left of this word
   for (std::size_t x = 0; x < w; x += 64) {
     const std::size_t n = std::min<std::size_t>(64, w - x);
@@ -76,14 +79,20 @@ std::size_t append_row_transitions(const std::uint8_t* row, std::size_t w, std::
     std::uint64_t changes = m ^ ((m << 1) | carry);
     if (n < 64) changes &= (std::uint64_t{1} << n) - 1;
     carry = m >> 63;
-    while (changes != 0) {
-      out.push_back(static_cast<Pos>(x + static_cast<std::size_t>(std::countr_zero(changes))));
+    if (changes == 0) continue;
+    const auto count = static_cast<std::size_t>(std::popcount(changes));
+    const auto base = static_cast<Pos>(x);
+    for (std::size_t i = 0; i < kScanSlack; ++i) {
+      dst[i] = base + static_cast<Pos>(std::countr_zero(changes));
       changes &= changes - 1;
     }
+    for (std::size_t i = kScanSlack; i < count; ++i) {
+      dst[i] = base + static_cast<Pos>(std::countr_zero(changes));
+      changes &= changes - 1;
+    }
+    dst += count;
   }
-  const std::size_t count = out.size() - before;
-  out.insert(out.end(), kSentinels, static_cast<Pos>(w));
-  return count;
+  return static_cast<std::size_t>(dst - first);
 }
 
 // Every row's transitions, flat: row y is positions[begin[y] .. begin[y] +
@@ -103,18 +112,25 @@ MaskTransitions transitions_of(const std::uint8_t* pixels, int width, int height
   MaskTransitions t;
   t.blank.assign(kSentinels, width);
   const auto rows = static_cast<std::size_t>(height);
+  const auto w = static_cast<std::size_t>(width);
   t.begin.resize(rows);
   t.count.resize(rows);
-  t.positions.reserve(rows * (kSentinels + 16));
+  const std::size_t row_room = w + kSentinels + kScanSlack;
+  t.positions.resize(std::max(rows * (kSentinels + 16), row_room));
+  std::size_t used = 0;
   for (std::size_t y = 0; y < rows; ++y) {
-    t.begin[y] = t.positions.size();
-    if (width == 0) {
-      t.positions.insert(t.positions.end(), kSentinels, 0);
-      continue;
+    if (t.positions.size() < used + row_room) {
+      t.positions.resize(std::max(2 * t.positions.size(), used + row_room));
     }
-    t.count[y] = append_row_transitions(pixels + static_cast<std::ptrdiff_t>(y) * stride,
-                                        static_cast<std::size_t>(width), t.positions);
+    Pos* dst = t.positions.data() + used;
+    const std::size_t n =
+        w == 0 ? 0 : row_transitions(pixels + static_cast<std::ptrdiff_t>(y) * stride, w, dst);
+    std::fill(dst + n, dst + n + kSentinels, static_cast<Pos>(width));
+    t.begin[y] = used;
+    t.count[y] = n;
+    used += n + kSentinels;
   }
+  t.positions.resize(used);
   return t;
 }
 
@@ -177,7 +193,10 @@ std::size_t plain_size(const MaskTransitions& t, int width, int height) {
 
 class BitWriter {
  public:
-  explicit BitWriter(std::vector<std::uint8_t>& out) : out_(out) {}
+  // Appends to out (which it owns until finish()).
+  explicit BitWriter(std::vector<std::uint8_t>& out) : out_(out), size_(out.size()) {
+    out_.resize(std::max<std::size_t>({64, 2 * out_.size(), out_.capacity()}));
+  }
   // Appends the low n bits of v, most significant first; n <= 32. Bytes go out
   // four at a time, so the per-code branch is rarely taken.
   void put(std::uint32_t v, int n) {
@@ -186,11 +205,13 @@ class BitWriter {
     if (pending_ >= 32) {
       pending_ -= 32;
       const auto word = static_cast<std::uint32_t>(acc_ >> pending_);
-      const std::uint8_t bytes[4] = {static_cast<std::uint8_t>(word >> 24),
-                                     static_cast<std::uint8_t>(word >> 16),
-                                     static_cast<std::uint8_t>(word >> 8),
-                                     static_cast<std::uint8_t>(word)};
-      out_.insert(out_.end(), bytes, bytes + 4);
+      if (size_ + 4 > out_.size()) out_.resize(2 * out_.size());
+      std::uint8_t* p = out_.data() + size_;
+      p[0] = static_cast<std::uint8_t>(word >> 24);
+      p[1] = static_cast<std::uint8_t>(word >> 16);
+      p[2] = static_cast<std::uint8_t>(word >> 8);
+      p[3] = static_cast<std::uint8_t>(word);
+      size_ += 4;
     }
   }
   void put_golomb(std::uint64_t n) {
@@ -203,11 +224,12 @@ class BitWriter {
       put(static_cast<std::uint32_t>(v), k + 1);
     }
   }
-  // Pads with 0 bits to a whole byte and writes what is pending.
-  void flush() {
+  // Pads with 0 bits to a whole byte, writes what is pending, trims `out`.
+  void finish() {
     const int pad = (8 - pending_ % 8) % 8;
     acc_ <<= pad;
     pending_ += pad;
+    out_.resize(size_);
     while (pending_ > 0) {
       pending_ -= 8;
       out_.push_back(static_cast<std::uint8_t>(acc_ >> pending_));
@@ -216,6 +238,7 @@ class BitWriter {
 
  private:
   std::vector<std::uint8_t>& out_;
+  std::size_t size_;  // bytes of out_ written
   std::uint64_t acc_ = 0;
   int pending_ = 0;
 };
@@ -257,9 +280,9 @@ void encode_row_relative_row(BitWriter& bw, const Pos* ref, const Pos* cur, std:
   std::size_t ia = 0;
   std::size_t ir = 0;
   while (a0 < width) {
-    // ir usually moves 0, 1 or 2 places: two branch-free steps, then a loop.
-    ir += static_cast<std::size_t>(ref[ir] <= a0);
-    ir += static_cast<std::size_t>(ref[ir] <= a0);
+    // ir usually moves 0, 1 or 2 places: both loads issue at once (ref is
+    // sorted), then a rarely taken loop for longer moves.
+    ir += static_cast<std::size_t>(ref[ir] <= a0) + static_cast<std::size_t>(ref[ir + 1] <= a0);
     while (ref[ir] <= a0) ++ir;
     const std::size_t ib = ir + ((ir ^ ia) & 1U);
     const std::int64_t b1 = ref[ib];
@@ -292,6 +315,31 @@ void encode_row_relative_row(BitWriter& bw, const Pos* ref, const Pos* cur, std:
   }
 }
 
+// The common row of a silhouette: as many transitions as the reference, each
+// within 3 columns of its counterpart, none crossing a neighbour. The general
+// coder then emits V(cur[j] - ref[j]) for each j and a final V0 (see the
+// header: b1 is ref[j] exactly when ref[j-2] <= cur[j-1] < ref[j], and no pass
+// happens while ref[j+1] >= cur[j]). Checked and coded here without the
+// general coder's serial search; returns false (and emits nothing) otherwise.
+bool encode_vertical_row(BitWriter& bw, const Pos* ref, std::size_t ref_count, const Pos* cur,
+                         std::size_t count) {
+  if (ref_count != count) return false;
+  bool ok = true;
+  for (std::size_t j = 0; j < count; ++j) {
+    const std::int64_t d = std::int64_t{cur[j]} - ref[j];
+    ok &= d >= -kMaxVertical && d <= kMaxVertical;
+    if (j + 1 < count) ok &= ref[j + 1] > cur[j];
+    if (j >= 1) ok &= ref[j - 1] <= cur[j];
+  }
+  if (!ok) return false;
+  for (std::size_t j = 0; j < count; ++j) {
+    const Code& code = kVertical[std::int64_t{cur[j]} - ref[j] + kMaxVertical];
+    bw.put(code.bits, code.length);
+  }
+  bw.put(kVertical[kMaxVertical].bits, kVertical[kMaxVertical].length);
+  return true;
+}
+
 std::vector<std::uint8_t> encode_row_relative(const MaskTransitions& t, int width, int height) {
   std::vector<std::uint8_t> out;
   out.reserve(16 + t.positions.size());
@@ -299,12 +347,17 @@ std::vector<std::uint8_t> encode_row_relative(const MaskTransitions& t, int widt
   if (width == 0 || height == 0) return out;
   BitWriter bw(out);
   const Pos* ref = t.blank.data();
+  std::size_t ref_count = 0;
   for (int y = 0; y < height; ++y) {
     const Pos* cur = t.row(y);
-    encode_row_relative_row(bw, ref, cur, width);
+    const std::size_t count = t.row_count(y);
+    if (!encode_vertical_row(bw, ref, ref_count, cur, count)) {
+      encode_row_relative_row(bw, ref, cur, width);
+    }
     ref = cur;
+    ref_count = count;
   }
-  bw.flush();
+  bw.finish();
   return out;
 }
 
