@@ -1,0 +1,269 @@
+#include "pomnet/edge_camera/options.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <string_view>
+
+namespace pomnet::edge_camera {
+
+const char* const kHelpText = R"(usage: pomnet-edge-camera --room FILE --camera ID --source SRC [options]
+
+Reads one camera's frames, undistorts them with the room's calibration,
+subtracts the background, cleans the mask up, scales it to the camera's POM
+view size, run-length codes it and publishes a Silhouette (topic
+pomnet/silhouettes, keyed by room and camera, partition pomnet.room.<room>)
+per frame, and a NodeStatus (topic pomnet/status) every second.
+
+Required:
+  --room FILE            room description (protobuf text, deploy/rooms/*.textproto)
+  --camera ID            the camera's id in that room
+  --source SRC           where frames come from:
+                           /dev/videoN (or videoN, or N)  a V4L2 device (live)
+                           rtsp://host[:port]/path        an RTSP stream (live)
+                           http(s)://host[:port]/path     an HTTP MJPEG stream (live)
+                           dir/img_%04d.png               an image sequence (%d pattern)
+                           file.avi                       a video file (FFmpeg backend)
+
+DDS:
+  --profile FILE         Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE,
+                         else Fast DDS defaults)
+  --profile-name NAME    participant profile in that file (default: its default profile)
+  --domain N             DDS domain id, 0..232 (default 0)
+  --node NAME            node name in NodeStatus (default edge-camera/<room>/<camera>)
+  --no-publish           no DDS at all: only the debugging outputs below
+
+Source:
+  --start-time T         files and sequences: capture time of frame 0, as "now"
+                         (default), seconds since the Unix epoch (UTC, may have a
+                         fraction) or an integer with "ns" (e.g. 1700000000000000000ns);
+                         give several edge cameras the same T to replay in step
+  --fps F                files and sequences: frame rate for the capture times
+                         (default: the file's own, else the room's camera fps)
+  --rate R               files and sequences: replay at R times real time
+                         (default 1; 0 = as fast as possible)
+  --reconnect-max S      live sources: longest wait between re-open attempts,
+                         seconds (default 8; the wait starts at 0.5 s and doubles)
+
+Pipeline:
+  --subtractor NAME      mog2 (default) or knn
+  --history N            background model history, frames (default 500)
+  --threshold X          MOG2 varThreshold (default 16) or KNN dist2Threshold
+                         (default 400)
+  --learning-rate X      0..1, or negative for automatic (default -1): OpenCV's
+                         fast schedule during warm-up, then 1/history
+  --warmup N             frames that only train the background model, not
+                         published (default 25)
+  --process-size S       resolution of background subtraction and clean-up:
+                         view (default: the POM view size), half, or full
+  --open N               opening kernel size, processing pixels (default 3, 0 = off)
+  --close N              closing kernel size, processing pixels (default 5, 0 = off)
+  --min-blob-area N      erase blobs smaller than N view pixels (default 0 = off)
+  --no-undistort         frames are already undistorted
+
+Debugging:
+  --once N               process N frames, then exit 0
+  --write-masks DIR      write each published mask as DIR/mask_<frame>.png
+  --write-overlay DIR    write the frame with its mask as DIR/overlay_<frame>.png
+  --log-level L          trace, debug, info (default), warn, error, critical, off
+  --help                 this text
+
+Exit codes:
+  0  the source ended (after flushing), --once N frames done, or SIGINT/SIGTERM
+  1  failure while running (DDS participant, debug output)
+  2  bad command line
+  3  room file unreadable or invalid, or camera not in it
+  4  the source cannot be opened (no such file or device, bad stream)
+Errors are one line on stderr.
+)";
+
+namespace {
+
+Status bad_value(std::string_view option, std::string_view value, std::string_view want) {
+  return Status::error(std::string(option) + ": bad value \"" + std::string(value) + "\" (" +
+                       std::string(want) + ")");
+}
+
+Result<long long> to_integer(std::string_view option, std::string_view text, long long lo, long long hi) {
+  long long v = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi) {
+    return bad_value(option, text, "an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+  }
+  return v;
+}
+
+Result<double> to_number(std::string_view option, std::string_view text) {
+  std::string s(text);
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || errno != 0 || !std::isfinite(v)) {
+    return bad_value(option, text, "a number");
+  }
+  return v;
+}
+
+}  // namespace
+
+Result<TimeNs> parse_start_time(std::string_view text) {
+  if (text.ends_with("ns")) {
+    auto v = to_integer("--start-time", text.substr(0, text.size() - 2), 0, INT64_MAX);
+    if (!v) return v.status();
+    return static_cast<TimeNs>(*v);
+  }
+  auto s = to_number("--start-time", text);
+  if (!s) return Status::error("--start-time: bad value \"" + std::string(text) +
+                               "\" (now, seconds since the epoch, or an integer with ns)");
+  if (*s < 0 || *s > 9.2e9) return Status::error("--start-time: out of range");
+  return static_cast<TimeNs>(std::llround(*s * 1e9));
+}
+
+Result<AppOptions> parse_args(int argc, const char* const* argv) {
+  AppOptions o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    auto value = [&]() -> Result<std::string_view> {
+      if (i + 1 >= argc) return Status::error(std::string(arg) + ": missing value");
+      return std::string_view(argv[++i]);
+    };
+#define POMNET_VALUE(var)            \
+  auto var##_r = value();            \
+  if (!var##_r) return var##_r.status(); \
+  const std::string_view var = *var##_r
+    if (arg == "--help" || arg == "-h") {
+      o.help = true;
+      return o;
+    } else if (arg == "--room") {
+      POMNET_VALUE(v);
+      o.room_file = v;
+    } else if (arg == "--camera") {
+      POMNET_VALUE(v);
+      o.camera_id = v;
+    } else if (arg == "--source") {
+      POMNET_VALUE(v);
+      o.source = v;
+    } else if (arg == "--profile") {
+      POMNET_VALUE(v);
+      o.profile_file = v;
+    } else if (arg == "--profile-name") {
+      POMNET_VALUE(v);
+      o.profile_name = v;
+    } else if (arg == "--domain") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 0, 232);
+      if (!n) return n.status();
+      o.domain_id = static_cast<int>(*n);
+    } else if (arg == "--node") {
+      POMNET_VALUE(v);
+      o.node_name = v;
+    } else if (arg == "--no-publish") {
+      o.no_publish = true;
+    } else if (arg == "--start-time") {
+      POMNET_VALUE(v);
+      if (v == "now") {
+        o.start_time_ns.reset();
+      } else {
+        auto t = parse_start_time(v);
+        if (!t) return t.status();
+        o.start_time_ns = *t;
+      }
+    } else if (arg == "--fps") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f <= 0 || *f > 1000) return bad_value(arg, v, "frames per second, 0 < F <= 1000");
+      o.fps = *f;
+    } else if (arg == "--rate") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0) return bad_value(arg, v, "a factor >= 0");
+      o.rate = *f;
+    } else if (arg == "--reconnect-max") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0.5 || *f > 3600) return bad_value(arg, v, "seconds, 0.5..3600");
+      o.reconnect_max_s = *f;
+    } else if (arg == "--subtractor") {
+      POMNET_VALUE(v);
+      auto s = parse_subtractor(v);
+      if (!s) return s.status();
+      o.pipeline.subtractor = *s;
+    } else if (arg == "--history") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 1, 100000);
+      if (!n) return n.status();
+      o.pipeline.history = static_cast<int>(*n);
+    } else if (arg == "--threshold") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f <= 0) return bad_value(arg, v, "a number > 0");
+      o.pipeline.threshold = *f;
+    } else if (arg == "--learning-rate") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f > 1) return bad_value(arg, v, "0..1, or negative for automatic");
+      o.pipeline.learning_rate = *f;
+    } else if (arg == "--warmup") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 0, 1000000);
+      if (!n) return n.status();
+      o.pipeline.warmup_frames = static_cast<int>(*n);
+    } else if (arg == "--process-size") {
+      POMNET_VALUE(v);
+      auto s = parse_processing_size(v);
+      if (!s) return s.status();
+      o.pipeline.processing_size = *s;
+    } else if (arg == "--open") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 0, 31);
+      if (!n) return n.status();
+      o.pipeline.open_size = static_cast<int>(*n);
+    } else if (arg == "--close") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 0, 31);
+      if (!n) return n.status();
+      o.pipeline.close_size = static_cast<int>(*n);
+    } else if (arg == "--min-blob-area") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 0, 100000000);
+      if (!n) return n.status();
+      o.pipeline.min_blob_area = static_cast<int>(*n);
+    } else if (arg == "--no-undistort") {
+      o.pipeline.undistort = false;
+    } else if (arg == "--once") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 1, INT64_MAX);
+      if (!n) return n.status();
+      o.once = static_cast<std::uint64_t>(*n);
+    } else if (arg == "--write-masks") {
+      POMNET_VALUE(v);
+      o.write_masks = v;
+    } else if (arg == "--write-overlay") {
+      POMNET_VALUE(v);
+      o.write_overlay = v;
+    } else if (arg == "--log-level") {
+      POMNET_VALUE(v);
+      if (v != "trace" && v != "debug" && v != "info" && v != "warn" && v != "error" &&
+          v != "critical" && v != "off") {
+        return bad_value(arg, v, "trace, debug, info, warn, error, critical or off");
+      }
+      o.log_level = v;
+    } else {
+      return Status::error("unknown option \"" + std::string(arg) + "\" (see --help)");
+    }
+#undef POMNET_VALUE
+  }
+  if (o.room_file.empty()) return Status::error("--room FILE is required (see --help)");
+  if (o.camera_id.empty()) return Status::error("--camera ID is required (see --help)");
+  if (o.source.empty()) return Status::error("--source SRC is required (see --help)");
+  auto spec = parse_source(o.source);
+  if (!spec) return spec.status();
+  o.source_spec = *spec;
+  if (o.no_publish && o.write_masks.empty() && o.write_overlay.empty() && o.once == 0) {
+    return Status::error("--no-publish: give --write-masks, --write-overlay or --once, or nothing would come out");
+  }
+  return o;
+}
+
+}  // namespace pomnet::edge_camera
