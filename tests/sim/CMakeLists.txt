@@ -1,1 +1,3 @@
-# tests for sim
+pomnet_test(NAME test_sim
+  SOURCES scene_test.cpp uwb_sim_test.cpp render_test.cpp determinism_test.cpp
+  DEPS pomnet::sim pomnet::geometry pomnet::config pomnet::metrics opencv_imgcodecs)

@@ -13,6 +13,7 @@ namespace pomnet::sim {
 namespace {
 
 constexpr int kNoisePatterns = 12;
+constexpr int kNoiseMargin = 32;
 
 std::uint64_t hash3(std::int64_t a, std::int64_t b, std::int64_t c) {
   std::uint64_t z = static_cast<std::uint64_t>(a) * 0x9E3779B97F4A7C15ULL ^
@@ -264,10 +265,11 @@ CameraRenderer::CameraRenderer(const Scene& scene, std::size_t camera_index)
   Rng rng = Rng(scene.seed).fork(1000 + camera_index);
   const double sigma = scene.render.noise_sigma();
   for (int k = 0; k < kNoisePatterns; ++k) {
-    cv::Mat plus(H, W, CV_8UC3), minus(H, W, CV_8UC3);
+    // kNoiseMargin larger than the frame: each frame takes a shifted window.
+    cv::Mat plus(H + kNoiseMargin, W + kNoiseMargin, CV_8UC3), minus(plus.size(), CV_8UC3);
     auto* pp = plus.ptr<unsigned char>();
     auto* pm = minus.ptr<unsigned char>();
-    const std::size_t n = static_cast<std::size_t>(W) * H * 3;
+    const std::size_t n = plus.total() * 3;
     for (std::size_t i = 0; i < n; ++i) {
       const double x = std::round(rng.normal() * sigma);
       pp[i] = cv::saturate_cast<unsigned char>(x > 0 ? x : 0);
@@ -342,8 +344,10 @@ void CameraRenderer::render_colour(const std::vector<BodyPart>& parts, double ga
              });
   if (!noise_plus_.empty()) {
     const std::size_t k = noise_index % noise_plus_.size();
-    cv::add(out, noise_plus_[k], out);
-    cv::subtract(out, noise_minus_[k], out);
+    const cv::Rect window(static_cast<int>((noise_index >> 16) % kNoiseMargin),
+                          static_cast<int>((noise_index >> 32) % kNoiseMargin), out.cols, out.rows);
+    cv::add(out, noise_plus_[k](window), out);
+    cv::subtract(out, noise_minus_[k](window), out);
   }
 }
 

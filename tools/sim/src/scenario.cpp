@@ -46,6 +46,15 @@ void Solid::set_yaw(double rad) {
 
 std::optional<Solid::Hit> Solid::intersect(const Eigen::Vector3d& origin,
                                            const Eigen::Vector3d& dir) const {
+  // Cheap rejection: the ray misses the bounding sphere.
+  {
+    const Eigen::Vector3d sc(center.x(), center.y(), 0.5 * (z_min + z_max));
+    const double r2 = half_x * half_x + half_y * half_y + 0.25 * (z_max - z_min) * (z_max - z_min);
+    const Eigen::Vector3d oc = sc - origin;
+    const double dd = dir.squaredNorm();
+    const double tca = oc.dot(dir);
+    if (oc.squaredNorm() - tca * tca / dd > r2) return std::nullopt;
+  }
   const double c = cos_yaw, s = sin_yaw;
   // Into the box frame (rotation by -yaw about the centre).
   const Eigen::Vector3d o(c * (origin.x() - center.x()) + s * (origin.y() - center.y()),
