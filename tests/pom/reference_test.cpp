@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -36,6 +37,10 @@ struct Case {
   double proba_ignored;
   const char* expected_dir;
 };
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.solver << ", PROBA_IGNORED " << c.proba_ignored << ", " << c.expected_dir;
+}
 
 class ReferenceTest : public ::testing::TestWithParam<Case> {};
 
