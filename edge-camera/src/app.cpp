@@ -126,6 +126,7 @@ int run_app(const AppOptions& options) {
   RunnerOptions runner_options;
   runner_options.max_frames = options.once;
   runner_options.rate = options.rate;
+  runner_options.pace_start_ns = options.start_time_ns;
   runner_options.reconnect_max_ns = seconds_to_ns(options.reconnect_max_s);
   Runner runner(*source, *pipeline, sinks, clock, stats, runner_options);
   std::atomic<bool> stop{false};

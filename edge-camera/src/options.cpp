@@ -38,7 +38,8 @@ Source:
   --start-time T         files and sequences: capture time of frame 0, as "now"
                          (default), seconds since the Unix epoch (UTC, may have a
                          fraction) or an integer with "ns" (e.g. 1700000000000000000ns);
-                         give several edge cameras the same T to replay in step
+                         give several edge cameras the same T to replay in step:
+                         a T in the future also holds frame 0 back until T
   --fps F                files and sequences: frame rate for the capture times
                          (default: the file's own, else the room's camera fps)
   --rate R               files and sequences: replay at R times real time

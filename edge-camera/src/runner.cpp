@@ -116,7 +116,7 @@ RunOutcome Runner::run(const std::atomic<bool>& stop) {
     }
     if (source_.live()) backoff_ns_ = options_.reconnect_initial_ns;
     if (paced) {
-      if (pace_start < 0) pace_start = clock_.now_ns();
+      if (pace_start < 0) pace_start = std::max(clock_.now_ns(), options_.pace_start_ns.value_or(0));
       const TimeNs due = pace_start + static_cast<TimeNs>(std::llround(period_ns * static_cast<double>(frames_in - 1)));
       if (!wait_until(due, stop)) {
         outcome = RunOutcome::kStopped;

@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -50,6 +51,9 @@ class FrameSink {
 struct RunnerOptions {
   std::uint64_t max_frames = 0;  // --once N: stop after N frames in; 0 = no limit
   double rate = 1.0;             // file-like pacing factor; 0 = no pacing
+  // File-like: frame 0 is due at max(now, this), so that several edge cameras
+  // given the same future --start-time replay in step; empty: when it is read.
+  std::optional<TimeNs> pace_start_ns;
   TimeNs reconnect_initial_ns = kNsPerSecond / 2;
   TimeNs reconnect_max_ns = 8 * kNsPerSecond;
 };
