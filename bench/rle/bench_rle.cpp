@@ -210,6 +210,7 @@ double median(std::vector<double> v) {
 
 // Runs every codec once per repetition, in turn, so that all of them see the
 // same machine conditions; ratios are then taken repetition by repetition.
+// Each timed pass over the frames follows an untimed one of the same codec.
 std::vector<Figures> measure(const std::vector<Codec>& codecs, const std::vector<cv::Mat>& frames,
                              int reps) {
   std::vector<Figures> figures(codecs.size());
@@ -220,15 +221,20 @@ std::vector<Figures> measure(const std::vector<Codec>& codecs, const std::vector
   for (int r = 0; r < reps; ++r) {
     for (std::size_t c = 0; c < codecs.size(); ++c) {
       Figures& f = figures[c];
+      // An untimed pass first, so that each codec is timed in its own steady
+      // state (allocator and caches), not in the state the previous codec left.
+      for (std::size_t i = 0; i < frames.size(); ++i) encoded[c][i] = codecs[c].encode(frames[i]);
       const double t0 = cpu_us();
       for (std::size_t i = 0; i < frames.size(); ++i) encoded[c][i] = codecs[c].encode(frames[i]);
       const double t1 = cpu_us();
+      for (std::size_t i = 0; i < frames.size(); ++i) codecs[c].decode(encoded[c][i], out[i]);
+      const double t2 = cpu_us();
       for (std::size_t i = 0; i < frames.size(); ++i) {
         f.round_trip &= codecs[c].decode(encoded[c][i], out[i]);
       }
-      const double t2 = cpu_us();
+      const double t3 = cpu_us();
       f.encode_us.push_back((t1 - t0) / n);
-      f.decode_us.push_back((t2 - t1) / n);
+      f.decode_us.push_back((t3 - t2) / n);
       if (r == 0) {
         double total = 0;
         for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -320,7 +326,7 @@ void verdict(const std::string& what, bool met, const std::string& detail) {
 
 int main(int argc, char** argv) {
   int frames_n = 40;
-  int reps = 15;
+  int reps = 9;
   fs::path images = fs::path(POMNET_SHARED_DIR) / "pom-reference" / "images";
   fs::path dump;
   for (int i = 1; i < argc; ++i) {
@@ -335,7 +341,7 @@ int main(int argc, char** argv) {
       std::printf(
           "bench_rle: pomnet RLE vs PNG vs raw bit-packed masks\n"
           "  --frames N    synthetic 640x480 silhouette frames (default 40)\n"
-          "  --reps N      timing repetitions, the median is printed (default 15)\n"
+          "  --reps N      timing repetitions, the median is printed (default 9)\n"
           "  --images DIR  reference 160x120 views (default %s)\n"
           "  --dump DIR    also write the synthetic silhouettes there as PNG\n",
           images.string().c_str());
@@ -343,6 +349,15 @@ int main(int argc, char** argv) {
     }
   }
   cv::setNumThreads(1);
+  {
+    // Without this, glibc keeps mmapping zlib's buffers afresh on every small
+    // PNG encode (about 0.6 ms each) until some large block has been freed;
+    // one large encode puts malloc in the steady state PNG would see in a
+    // long-running process, so PNG is not charged for it.
+    std::vector<std::uint8_t> scratch;
+    cv::imencode(".png", cv::Mat(480, 640, CV_8UC1, cv::Scalar(0)), scratch,
+                 {cv::IMWRITE_PNG_COMPRESSION, 9});
+  }
   std::printf(
       "bench_rle: OpenCV %s, one thread; times are thread CPU microseconds per frame\n",
       CV_VERSION);
