@@ -90,6 +90,12 @@
 // outside the W x H (or dst) area of `out`; on failure `out` may have been
 // partly written.
 //
+// A mask decoded with the wrong size: in mode 0 any wrong pixel count W*H is
+// always rejected; in mode 1 a wrong height is always rejected (every row
+// costs at least one 1 bit, and 0 padding cannot form a row), a wrong width
+// usually but not always. Mode 0 cannot tell W x H from another shape with the
+// same pixel count; the sizes travel beside the bytes for that reason.
+//
 // Output pixel values: background 0, foreground `foreground` (default 1, the
 // value the POM solver wants; pass 255 for a displayable mask).
 
