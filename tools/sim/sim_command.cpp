@@ -177,6 +177,11 @@ int run_sim(int argc, char** argv) {
     std::fprintf(stderr, "pomnet sim: %s\n", stats.error().c_str());
     return 1;
   }
+  if (!options.video && !options.png && !options.masks) {
+    std::printf("pomnet sim: %d frames of ground truth (no camera output), %zu UWB readings -> %s\n",
+                stats->frames, stats->uwb_readings, out_dir.c_str());
+    return 0;
+  }
   const double sets_per_s = stats->render_seconds > 0 ? stats->frames / stats->render_seconds : 0;
   std::printf("pomnet sim: %d frames x %zu cameras in %.2f s (+ %.2f s setup): %.1f camera frames/s, "
               "%.2f x real time; %zu UWB readings%s -> %s\n",

@@ -10,8 +10,10 @@
 #   OUT_DIR    where to write everything (created)
 #   SECONDS    scenario seconds to simulate (default 60; the full run is 360)
 set -euo pipefail
-build=${1:?usage: paper_demo.sh BUILD_DIR OUT_DIR [SECONDS]}
+build=$(cd "${1:?usage: paper_demo.sh BUILD_DIR OUT_DIR [SECONDS]}" && pwd)
 out=${2:?usage: paper_demo.sh BUILD_DIR OUT_DIR [SECONDS]}
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
 seconds=${3:-60}
 here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/../../.." && pwd)
@@ -26,14 +28,17 @@ mkdir -p "$out/pom"
 "$pomnet" import --room "$room" --write-pom "$out/pom/paper.pom" \
   --input-view-format 'view-f%f-c%c.png' --result-format 'proba-f%f.dat' --process 0 "$frames"
 # The .pom names views view-f<frame>-c<camera>.png: link them to the masks.
-cams=$(ls "$out/sim/masks")
-c=0
-for cam in $cams; do
-  for ((f = 0; f < frames; f++)); do
-    ln -sf "../sim/masks/$cam/$(printf %06d "$f").png" "$out/pom/view-f$f-c$c.png"
-  done
-  c=$((c + 1))
-done
+# (camera index = sorted camera id, which is the room order for paper-room)
+python3 - "$out" "$frames" <<'PY'
+import os, sys
+out, frames = sys.argv[1], int(sys.argv[2])
+for c, cam in enumerate(sorted(os.listdir(os.path.join(out, "sim", "masks")))):
+    for f in range(frames):
+        link = os.path.join(out, "pom", "view-f%d-c%d.png" % (f, c))
+        if os.path.lexists(link):
+            os.remove(link)
+        os.symlink("../sim/masks/%s/%06d.png" % (cam, f), link)
+PY
 ( cd "$out/pom" && time "$pomnet" pom paper.pom --quiet --threads 2 )
 python3 "$here/proba_to_detections.py" --results "$out/pom" --frames "$out/sim/frames.csv" \
   --cells-x 36 --cell 0.2 --out "$out/pom-detections.csv"
