@@ -131,7 +131,10 @@ TEST(Runner, OnceStopsAfterNFrames) {
   Pipeline pipeline = make_pipeline(2);
   CollectSink sink;
   RunStats stats(clock);
-  Runner runner(source, pipeline, {&sink}, clock, stats, RunnerOptions{.max_frames = 7, .rate = 0});
+  RunnerOptions o;
+  o.max_frames = 7;
+  o.rate = 0;
+  Runner runner(source, pipeline, {&sink}, clock, stats, o);
   std::atomic<bool> stop{false};
   EXPECT_EQ(runner.run(stop), RunOutcome::kFrameLimit);
   EXPECT_EQ(stats.snapshot(false).frames_in, 7u);
@@ -198,7 +201,9 @@ TEST(Runner, FailedPublishIsCountedNotFatal) {
   CollectSink sink;
   sink.ok = false;
   RunStats stats(clock);
-  Runner runner(source, pipeline, {&sink}, clock, stats, RunnerOptions{.rate = 0});
+  RunnerOptions o;
+  o.rate = 0;
+  Runner runner(source, pipeline, {&sink}, clock, stats, o);
   std::atomic<bool> stop{false};
   EXPECT_EQ(runner.run(stop), RunOutcome::kSourceEnded);
   const StatsSnapshot s = stats.snapshot(false);
