@@ -83,8 +83,20 @@ Result<Pipeline> Pipeline::create(const geometry::CameraModel& camera, const Pip
   const cv::Mat distortion = camera.distortion_cv();
   p.remap_ = options.undistort && !distortion.empty() && cv::countNonZero(distortion) > 0;
   if (p.remap_) {
-    const cv::Mat K = camera.camera_matrix_cv();
-    cv::initUndistortRectifyMap(K, distortion, cv::Mat(), K, p.image_size_, CV_16SC2, p.map1_, p.map2_);
+    // Maps for the image the remap runs on. Below full size the frame is
+    // shrunk first (INTER_AREA) and undistorted at processing size: 4x fewer
+    // pixels to remap at half size. The scaled camera matrix follows
+    // cv::resize's convention, x' = (x + 0.5) * s - 0.5; distortion acts on
+    // normalised coordinates and does not change.
+    cv::Mat K = camera.camera_matrix_cv();
+    const double sx = static_cast<double>(p.processing_size_.width) / p.image_size_.width;
+    const double sy = static_cast<double>(p.processing_size_.height) / p.image_size_.height;
+    K.at<double>(0, 0) *= sx;
+    K.at<double>(0, 1) *= sx;
+    K.at<double>(0, 2) = (K.at<double>(0, 2) + 0.5) * sx - 0.5;
+    K.at<double>(1, 1) *= sy;
+    K.at<double>(1, 2) = (K.at<double>(1, 2) + 0.5) * sy - 0.5;
+    cv::initUndistortRectifyMap(K, distortion, cv::Mat(), K, p.processing_size_, CV_16SC2, p.map1_, p.map2_);
   }
   const double threshold = options.threshold;
   if (options.subtractor == Subtractor::kMog2) {
@@ -118,15 +130,15 @@ PipelineResult Pipeline::process(const cv::Mat& frame) {
     cv::cvtColor(frame, bgr_, cv::COLOR_BGRA2BGR);
     bgr = &bgr_;
   }
-  const cv::Mat* undistorted = bgr;
-  if (remap_) {
-    cv::remap(*bgr, undistorted_, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-    undistorted = &undistorted_;
-  }
+  const cv::Mat* shrunk = bgr;
   if (processing_size_ != image_size_) {
-    cv::resize(*undistorted, small_, processing_size_, 0, 0, cv::INTER_AREA);
+    cv::resize(*bgr, undistorted_, processing_size_, 0, 0, cv::INTER_AREA);
+    shrunk = &undistorted_;
+  }
+  if (remap_) {
+    cv::remap(*shrunk, small_, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   } else {
-    small_ = *undistorted;  // shares the buffer; no copy
+    small_ = *shrunk;  // shares the buffer; no copy
   }
   // Automatic rate: OpenCV's fast schedule while warming up, then 1/history,
   // so that a person who stays still fades into the background only after

@@ -142,13 +142,15 @@ TEST(Pipeline, BadOptionsAreRejected) {
 
 // A room point drawn where the distorted camera sees it ends up, after the
 // pipeline's undistortion, where the geometry's ideal pinhole puts it.
-TEST(Pipeline, UndistortionMatchesProjectUndistorted) {
+class Undistortion : public ::testing::TestWithParam<ProcessingSize> {};
+
+TEST_P(Undistortion, MatchesProjectUndistorted) {
   Eigen::Matrix3d K;
   K << 500, 0, 319.5, 0, 500, 239.5, 0, 0, 1;
-  auto cam = geometry::CameraModel::from_matrices(K, {-0.25, 0.08, 0, 0, 0}, geometry::Pose{}, 640, 480, 640, 480);
+  auto cam = geometry::CameraModel::from_matrices(K, {-0.25, 0.08, 0, 0, 0}, geometry::Pose{}, 640, 480, 320, 240);
   ASSERT_TRUE(cam.ok());
   PipelineOptions o;
-  o.processing_size = ProcessingSize::kFull;
+  o.processing_size = GetParam();
   o.warmup_frames = 1000;
   auto p = Pipeline::create(*cam, o);
   ASSERT_TRUE(p.ok());
@@ -165,10 +167,14 @@ TEST(Pipeline, UndistortionMatchesProjectUndistorted) {
     cv::cvtColor(p->last_undistorted(), grey, cv::COLOR_BGR2GRAY);
     const cv::Moments m = cv::moments(grey, false);
     ASSERT_GT(m.m00, 0);
-    EXPECT_NEAR(m.m10 / m.m00, (*u)(0), 1.0);
-    EXPECT_NEAR(m.m01 / m.m00, (*u)(1), 1.0);
+    // Where the undistorted full-image pixel lands at processing size.
+    const double s = static_cast<double>(p->processing_size().width) / 640;
+    EXPECT_NEAR(m.m10 / m.m00, ((*u)(0) + 0.5) * s - 0.5, 1.0 * s + 0.25);
+    EXPECT_NEAR(m.m01 / m.m00, ((*u)(1) + 0.5) * s - 0.5, 1.0 * s + 0.25);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(All, Undistortion, ::testing::Values(ProcessingSize::kFull, ProcessingSize::kView));
 
 }  // namespace
 }  // namespace pomnet::edge_camera

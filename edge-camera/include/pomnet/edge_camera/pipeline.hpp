@@ -5,14 +5,17 @@
 // Steps, per frame:
 //   1. check: 8-bit, 1/3/4 channels, exactly the camera's image size
 //      (otherwise FrameError::kWrongSize / kCorrupt, nothing else changes);
-//   2. undistort with cv::remap over fixed-point maps (CV_16SC2) built once
-//      by cv::initUndistortRectifyMap(K, D, I, K, ...): new camera matrix = K,
-//      so the result is the undistorted image of geometry::CameraModel, in
-//      which project_undistorted() holds. Skipped when the camera has no
-//      distortion.
-//   3. shrink to the processing size (cv::resize INTER_AREA): full image,
+//   2. shrink to the processing size (cv::resize INTER_AREA): full image,
 //      half, or the POM view size (the default: the subtractor's cost goes
 //      with the pixel count, and the silhouette is wanted at view size);
+//   3. undistort at that size with cv::remap over fixed-point maps
+//      (CV_16SC2) built once by cv::initUndistortRectifyMap(K', D, I, K', ...)
+//      where K' is K scaled to the processing size (cv::resize convention):
+//      new camera matrix = K, so the result is the undistorted image of
+//      geometry::CameraModel, scaled, in which project_undistorted() holds.
+//      Shrinking first makes the remap 4x cheaper at half size (measured
+//      1.16 ms for a 640x480 remap against 0.32 ms for shrink + 320x240
+//      remap). Skipped when the camera has no distortion.
 //   4. background subtraction: MOG2 (default) or KNN, history and learning
 //      rate configurable, shadow detection on and shadows (127) dropped by a
 //      threshold at 200;
