@@ -24,7 +24,7 @@ class DdsSilhouetteSink final : public FrameSink {
  public:
   // A writer in partition pomnet.room.<room>. Throws when DDS refuses it.
   DdsSilhouetteSink(dds::Participant& participant, std::string room, std::string camera,
-                    std::chrono::milliseconds linger = std::chrono::milliseconds(200));
+                    std::chrono::milliseconds linger = std::chrono::milliseconds(100));
   ~DdsSilhouetteSink() override;
 
   // Thread-safe with close(): after close() it returns false and touches no DDS object.
