@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <vector>
 
 #include "dds_test_util.hpp"
@@ -124,6 +125,36 @@ TYPED_TEST(RoundTrip, PublishedSampleArrivesIntact) {
   EXPECT_GT(writer.bytes(), 0u);
   EXPECT_EQ(writer.failed(), 0u);
   EXPECT_EQ(pub.get().get_qos().name().to_string(), "pub");
+}
+
+// Keyed topics take many instances (tags, cameras, nodes): Fast DDS's
+// default limit of 10 would make the 11th key's write fail.
+TEST(Qos, ManyInstancesPerWriter) {
+  const std::string room = unique_room("keys");
+  Participant pub(loopback_options("pub"));
+  Participant sub(loopback_options("sub"));
+  std::mutex m;
+  std::set<std::string> tags;
+  Reader<pomnet::UwbReading> reader(sub, {.partitions = {partition_for_room(room)}, .qos = std::nullopt},
+                                    [&](const pomnet::UwbReading& s) {
+                                      std::lock_guard lock(m);
+                                      tags.insert(s.tag());
+                                    });
+  Writer<pomnet::UwbReading> writer(pub, {.partitions = {partition_for_room(room)}, .qos = std::nullopt});
+  auto s = make_sample(static_cast<const pomnet::UwbReading*>(nullptr), room);
+  ASSERT_TRUE(write_until_received(writer, reader, s));
+  for (int round = 0; round < 100; ++round) {
+    for (int k = 0; k < 50; ++k) {
+      s.tag(std::to_string(k));
+      EXPECT_TRUE(writer.write(s)) << "key " << k;
+    }
+    reader.wait_for_received(reader.received() + 50, 50ms);
+    std::lock_guard lock(m);
+    if (tags.size() >= 51) break;
+  }
+  EXPECT_EQ(writer.failed(), 0u);
+  std::lock_guard lock(m);
+  EXPECT_EQ(tags.size(), 51u);
 }
 
 TEST(Partition, Names) {

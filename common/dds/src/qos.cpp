@@ -24,6 +24,12 @@ void apply(Qos& q, QosClass c, int depth) {
   }
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = depth;
+  // Fast DDS defaults to 10 instances per writer/reader: the 11th tag, camera
+  // or node would be refused (write() fails). Keys are unbounded here; depth
+  // bounds each instance. 0 = unlimited in Fast DDS.
+  q.resource_limits().max_instances = 0;
+  q.resource_limits().max_samples = 0;
+  q.resource_limits().max_samples_per_instance = depth;
   // Samples carry unbounded sequences (masks, maps): let the history grow its
   // buffers instead of preallocating the worst case.
   q.endpoint().history_memory_policy =
