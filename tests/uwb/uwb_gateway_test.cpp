@@ -13,6 +13,8 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -320,6 +322,71 @@ TEST_F(GatewayTest, TcpStreamSurvivesServerClosingAndComingBack) {
   EXPECT_NEAR(got[base].y(), 4.0, 1e-6);
   EXPECT_NEAR(got[base + 1].y(), 6.0, 1e-6);
   EXPECT_NEAR(got[base + 2].y(), 7.0, 1e-6);
+}
+
+// The simulator's CSV log, replayed as fast as possible: the run ends by
+// itself with state "source-ended".
+TEST_F(GatewayTest, CsvLogReplayFast) {
+  ASSERT_TRUE(sink_->writer().wait_for_matched(1, 10s));
+  Reading warm;
+  warm.tag = 1002;
+  warm.time_ns = 1;
+  warm_up(*reader_, [&] { sink_->publish(warm); });
+  const auto base = collector_.all().size();
+  const std::string path = std::string(POMNET_BINARY_DIR) + "/uwb_test_" + std::to_string(::getpid()) + ".csv";
+  {
+    std::ofstream f(path);
+    f << "tag,time_ns,x,y,z,sigma\n"
+      << "1001,1000000000,1,0,0.5,0.1\n"
+      << "1001,1000000000,1,0,0.5,0.1\n"     // duplicate
+      << "1001,1000000001,1,0,0.5,-0.1\n"    // negative sigma
+      << "1001,1040000000,1.5,0,0.5,0.1\n";
+  }
+  GatewayOptions o;
+  o.input.kind = InputSpec::Kind::kCsv;
+  o.input.path = path;
+  o.realtime = false;
+  // Log times are far from the host clock: the check is off for logs.
+  validator_ = std::make_unique<Validator>(*frame_, ValidatorOptions{.max_skew_ns = 0, .default_sigma = 0.15,
+                                                                     .drop_unknown_tags = false},
+                                           registry_);
+  Gateway gateway(o, *validator_, *sink_, registry_);
+  ASSERT_TRUE(gateway.open().ok());
+  ASSERT_TRUE(gateway.run(-1).ok());
+  EXPECT_EQ(registry_.state(), "source-ended");
+  ASSERT_TRUE(reader_->wait_for_received(base + 2, 10s));
+  const auto got = collector_.all();
+  ASSERT_EQ(got.size(), base + 2);
+  EXPECT_EQ(got[base].capture_time_ns(), 1'000'000'000);
+  EXPECT_NEAR(got[base].sigma(), 0.2, 1e-9);  // sigma 0.1 * scale 2
+  EXPECT_NEAR(got[base + 1].y(), 5.0, 1e-9);
+  EXPECT_EQ(counter("dropped_duplicate"), 1u);
+  EXPECT_EQ(counter("dropped_negative_variance"), 1u);
+  EXPECT_EQ(counter("ignored_lines"), 1u);
+  std::remove(path.c_str());
+  GatewayOptions bad;
+  bad.input.kind = InputSpec::Kind::kCsv;
+  bad.input.path = "/nonexistent.csv";
+  Gateway missing(bad, *validator_, *sink_, registry_);
+  const Status s = missing.open();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message.find("/nonexistent.csv"), std::string::npos);
+}
+
+TEST(InputSpec, Parses) {
+  auto u = parse_input("udp://0.0.0.0:5000");
+  ASSERT_TRUE(u.ok());
+  EXPECT_EQ(u->kind, InputSpec::Kind::kUdp);
+  EXPECT_EQ(u->port, 5000);
+  auto t = parse_input("tcp://rtls.local:7000");
+  ASSERT_TRUE(t.ok());
+  EXPECT_EQ(t->host, "rtls.local");
+  EXPECT_EQ(parse_input("csv:log.csv")->path, "log.csv");
+  EXPECT_FALSE(parse_input("udp://host").ok());
+  EXPECT_FALSE(parse_input("udp://host:99999").ok());
+  EXPECT_FALSE(parse_input("tcp://host:0").ok());
+  EXPECT_FALSE(parse_input("csv:").ok());
+  EXPECT_FALSE(parse_input("http://x:1").ok());
 }
 
 }  // namespace
