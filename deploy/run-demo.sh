@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash deploy/build.sh
-exec build/tools/pomnet demo "$@"
+exec build/tools/pomnet demo --out build/demo "$@"

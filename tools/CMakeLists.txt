@@ -13,3 +13,5 @@ foreach(cmd IN LISTS POMNET_COMMANDS)
 endforeach()
 target_link_libraries(pomnet PRIVATE pomnet_tool_headers pomnet_warnings)
 install(TARGETS pomnet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `pomnet demo` starts these; building pomnet builds them.
+add_dependencies(pomnet pomnet-fusion-server pomnet-edge-camera pomnet-edge-uwb)

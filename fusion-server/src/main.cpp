@@ -194,9 +194,11 @@ int run_offline(const Args& a, const pomnet::config::Room& room) {
               static_cast<unsigned long long>(s.missing_masks),
               s.sets ? static_cast<double>(s.total_iterations) / static_cast<double>(s.sets) : 0.0,
               (*fusion)->uwb_enabled() ? "on" : "off");
-  for (const auto& [name, value] : status.snapshot().counters)
+  const auto snapshot = status.snapshot();
+  for (const auto& [name, value] : snapshot.counters)
     if (name.rfind("dropped_", 0) == 0 && value > 0)
       std::printf("  %s: %llu\n", name.c_str(), static_cast<unsigned long long>(value));
+  for (const auto& e : snapshot.errors) std::printf("  error: %s\n", e.c_str());
   return 0;
 }
 

@@ -15,6 +15,7 @@
 #include "OccupancyMap.h"
 #include "Silhouette.h"
 #include "UwbReading.h"
+#include "pomnet/child_process.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
 #include "pomnet/dds/endpoint.hpp"
@@ -22,7 +23,6 @@
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
-#include "../support/child_process.hpp"
 
 namespace pomnet::fusion {
 namespace {
@@ -51,7 +51,7 @@ class FusionServerProcess : public ::testing::Test {
     ASSERT_TRUE(room.ok()) << room.error();
     room_ = *room;
     log_ = (std::filesystem::temp_directory_path() / ("fusion-server-test-" + std::to_string(::getpid()) + ".log")).string();
-    server_ = std::make_unique<testing::ChildProcess>(
+    server_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{POMNET_FUSION_SERVER, "--room", kRoomFile, "--profile", kProfile,
                                  "--domain", std::to_string(kDomain)},
         log_);
@@ -116,7 +116,7 @@ class FusionServerProcess : public ::testing::Test {
 
   config::Room room_;
   std::string log_;
-  std::unique_ptr<testing::ChildProcess> server_;
+  std::unique_ptr<ChildProcess> server_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<pomnet::Silhouette>> silhouettes_;
   std::unique_ptr<dds::Writer<pomnet::UwbReading>> uwb_;
@@ -170,7 +170,7 @@ TEST_F(FusionServerProcess, PublishesTaggedDetectionsAndKeepsGoingWhenACameraVan
 
 TEST(FusionServerArguments, BadRoomFileIsOneClearLine) {
   const auto log = (std::filesystem::temp_directory_path() / "fusion-server-bad-room.log").string();
-  testing::ChildProcess p({POMNET_FUSION_SERVER, "--room", "/nonexistent/room.textproto"}, log);
+  ChildProcess p({POMNET_FUSION_SERVER, "--room", "/nonexistent/room.textproto"}, log);
   const auto code = p.wait_for_exit(10s);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 1);
@@ -179,7 +179,7 @@ TEST(FusionServerArguments, BadRoomFileIsOneClearLine) {
 
 TEST(FusionServerArguments, UnknownOptionIsAUsageError) {
   const auto log = (std::filesystem::temp_directory_path() / "fusion-server-bad-option.log").string();
-  testing::ChildProcess p({POMNET_FUSION_SERVER, "--frobnicate"}, log);
+  ChildProcess p({POMNET_FUSION_SERVER, "--frobnicate"}, log);
   const auto code = p.wait_for_exit(10s);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 2);

@@ -167,6 +167,18 @@ TEST_F(RoomFusionTest, UwbOutsideTheRoomOrInvalidIsNotUsed) {
   EXPECT_TRUE(fusion_->add_uwb({"7", {}, ms(1000), 4.3, -0.3, 1.0, 0.2}));  // inside the margin
 }
 
+TEST_F(RoomFusionTest, ABehindCallerSolvesOnlyTheNewestSet) {
+  Feeder feed{*fusion_, {}};
+  for (int f = 0; f < 3; ++f) {
+    feed.send("a", ms(1000 + 40 * f), ideal_mask(room_, 0, {{1.6, 2.4}}));
+    feed.send("b", ms(1000 + 40 * f), ideal_mask(room_, 1, {{1.6, 2.4}}));
+  }
+  const auto sets = fusion_->poll(ms(1100), 1);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].set_time_ns, ms(1080));
+  EXPECT_EQ(status_.counter_value("sets_skipped_behind"), 2u);
+}
+
 TEST_F(RoomFusionTest, FusionOffIgnoresTags) {
   dds::StatusRegistry status;
   FusionOptions options;

@@ -1,4 +1,4 @@
-// pomnet demo: the small local demo of the Foundation issue. For each of the
+// pomnet dds-check: the small DDS check (first the demo of the Foundation issue). For each of the
 // five topic types, a publishing and a subscribing participant in this
 // process talk over DDS; each sample is written until it arrives (a match
 // does not mean the reader is ready, FASTDDS-NOTES.md). Prints what flowed
@@ -31,7 +31,7 @@ namespace {
 using namespace std::chrono_literals;
 
 constexpr const char* kHelp =
-    "usage: pomnet demo [options]\n"
+    "usage: pomnet dds-check [options]\n"
     "\n"
     "For each topic type (Silhouette, UwbReading, OccupancyMap, Detections,\n"
     "NodeStatus) start a publishing and a subscribing DDS participant in this\n"
@@ -234,7 +234,7 @@ bool parse_int(const char* s, long lo, long hi, long& out) {
 
 }  // namespace
 
-int run_demo(int argc, char** argv) {
+int run_dds_check(int argc, char** argv) {
   dds::ParticipantOptions dds_options;
   long samples = 5, timeout_s = 20;
   spdlog::level::level_enum level = spdlog::level::warn;
@@ -263,7 +263,7 @@ int run_demo(int argc, char** argv) {
       }
     }
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "pomnet demo: %s (see --help)\n", e.what());
+    std::fprintf(stderr, "pomnet dds-check: %s (see --help)\n", e.what());
     return 2;
   }
   dds::init_logging("pomnet-demo", level);
@@ -280,7 +280,7 @@ int run_demo(int argc, char** argv) {
     channels.push_back(std::make_unique<TopicChannel<pomnet::Detections>>(dds_options, room, n));
     channels.push_back(std::make_unique<TopicChannel<pomnet::NodeStatus>>(dds_options, room, n));
 
-    std::printf("pomnet demo: 5 topics x 2 participants on domain %d, partition %s, %d samples each\n",
+    std::printf("pomnet dds-check: 5 topics x 2 participants on domain %d, partition %s, %d samples each\n",
                 dds_options.domain_id, dds::partition_for_room(room).c_str(), n);
     const auto deadline = start + std::chrono::seconds(timeout_s);
     while (std::chrono::steady_clock::now() < deadline) {
@@ -294,7 +294,7 @@ int run_demo(int argc, char** argv) {
       std::this_thread::sleep_for(20ms);  // a real program, not a unit test: pace the resends
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "pomnet demo: DDS setup failed: %s\n", e.what());
+    std::fprintf(stderr, "pomnet dds-check: DDS setup failed: %s\n", e.what());
     return 3;
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

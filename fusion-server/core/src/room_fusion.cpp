@@ -88,6 +88,7 @@ RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bo
     image_height_.push_back(static_cast<int>(c.image_height()));
   }
   // Every drop reason shows in NodeStatus from the start, at 0.
+  status_.counter("sets_skipped_behind");
   for (const char* reason : {"unknown_camera", "decode_error", "wrong_size", "duplicate", "late",
                              "out_of_order", "uwb_outside_room", "uwb_invalid"})
     status_.counter(std::string("dropped_") + reason);
@@ -152,9 +153,12 @@ bool RoomFusion::add_uwb(align::TagReading r) {
   return true;
 }
 
-std::vector<SetResult> RoomFusion::poll(TimeNs now_ns) {
+std::vector<SetResult> RoomFusion::poll(TimeNs now_ns, std::size_t keep_newest) {
+  auto ready = aligner_.poll(now_ns);
+  const std::size_t skip = ready.size() > keep_newest ? ready.size() - keep_newest : 0;
+  if (skip > 0) status_.counter("sets_skipped_behind").inc(skip);
   std::vector<SetResult> results;
-  for (auto& set : aligner_.poll(now_ns)) results.push_back(solve(set));
+  for (std::size_t i = skip; i < ready.size(); ++i) results.push_back(solve(ready[i]));
   return results;
 }
 

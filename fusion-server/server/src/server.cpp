@@ -140,7 +140,9 @@ class FusionServer::Room {
       for (auto& input : batch) feed(input);
       batch.clear();
       const TimeNs now = clock_.now_ns();
-      for (auto& result : fusion_->poll(now)) publish(result);
+      // Live: when solving falls behind, the newest set wins (older ones are
+      // skipped and counted) so that latency stays bounded.
+      for (auto& result : fusion_->poll(now, 1)) publish(result);
       report_silence(now);
       if (stopping) break;
     }

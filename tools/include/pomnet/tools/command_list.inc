@@ -1,6 +1,7 @@
 // One line per subcommand: POMNET_COMMAND(name, function, summary).
 // The function lives in tools/<name>/ and is declared in commands.hpp.
-POMNET_COMMAND("demo", run_demo, "run a small local demo over DDS and print what flowed")
+POMNET_COMMAND("demo", run_room_demo, "run a whole simulated room over DDS and score it")
+POMNET_COMMAND("dds-check", run_dds_check, "send every topic type between two participants; print what flowed")
 POMNET_COMMAND("pom", run_pom, "drop-in for the original POM program on a .pom file")
 POMNET_COMMAND("import", run_import, "convert between room descriptions and reference .pom files")
 POMNET_COMMAND("sim", run_sim, "simulate a room: videos, masks, UWB log and ground truth")

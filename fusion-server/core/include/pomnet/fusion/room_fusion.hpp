@@ -14,6 +14,7 @@
 // deterministic. The counters live in a StatusRegistry (no DDS) that the
 // server's NodeStatus heartbeat publishes.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -81,8 +82,11 @@ class RoomFusion {
   // False when the reading is not used (the reason is counted).
   bool add_uwb(align::TagReading reading);
 
-  // Solves every frame set ready at now_ns, oldest first.
-  std::vector<SetResult> poll(TimeNs now_ns);
+  // Solves the frame sets ready at now_ns, oldest first. A live caller that
+  // has fallen behind passes keep_newest = 1: only the newest ready set is
+  // solved and the older ones are skipped (counted as sets_skipped_behind),
+  // so latency stays bounded; offline runs solve every set.
+  std::vector<SetResult> poll(TimeNs now_ns, std::size_t keep_newest = SIZE_MAX);
   // Solves every pending set (at the end of a file, or at shutdown).
   std::vector<SetResult> flush();
   // When poll() next has work without new input, for a caller that waits.

@@ -1,7 +1,8 @@
 #pragma once
-// A real child process for integration tests: started with posix_spawn,
-// stdout and stderr to a log file, stopped with SIGTERM (SIGKILL if it does
-// not go within the grace period). Never left behind: the destructor kills.
+// A child process: started with posix_spawn, stdout and stderr to a log
+// file, stopped with SIGTERM (SIGKILL if it does not go within the grace
+// period). Never left behind: the destructor kills it. Used by the demo to
+// run the pomnet processes and by integration tests to run the real ones.
 
 #include <fcntl.h>
 #include <signal.h>
@@ -19,10 +20,11 @@
 
 extern char** environ;
 
-namespace pomnet::testing {
+namespace pomnet {
 
 class ChildProcess {
  public:
+  // argv[0] is the executable's path. started() tells whether it began.
   ChildProcess(std::vector<std::string> argv, std::string log_path) : log_path_(std::move(log_path)) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
@@ -95,4 +97,4 @@ class ChildProcess {
   std::optional<int> exit_code_;
 };
 
-}  // namespace pomnet::testing
+}  // namespace pomnet
