@@ -6,3 +6,7 @@ POMNET_COMMAND("pom", run_pom, "drop-in for the original POM program on a .pom f
 POMNET_COMMAND("import", run_import, "convert between room descriptions and reference .pom files")
 POMNET_COMMAND("sim", run_sim, "simulate a room: videos, masks, UWB log and ground truth")
 POMNET_COMMAND("eval", run_eval, "score detections or UWB readings against ground truth")
+POMNET_COMMAND("record", run_record, "record DDS topics into MCAP files")
+POMNET_COMMAND("replay", run_replay, "republish MCAP recordings with their original timing")
+POMNET_COMMAND("info", run_info, "summarise an MCAP recording")
+POMNET_COMMAND("doctor", run_doctor, "list the participants, topics and rooms seen on DDS, with rates")

@@ -1,0 +1,2 @@
+add_library(pomnet_tool_doctor STATIC doctor_command.cpp)
+target_link_libraries(pomnet_tool_doctor PUBLIC pomnet_tool_headers PRIVATE pomnet_warnings)

@@ -1,0 +1,2 @@
+add_library(pomnet_tool_record STATIC record_command.cpp)
+target_link_libraries(pomnet_tool_record PUBLIC pomnet_tool_headers PRIVATE pomnet_warnings)
