@@ -13,7 +13,11 @@ packages=(
   libzstd-dev liblz4-dev
   clang libclang-rt-14-dev
   iproute2 procps
+  opencv-doc
 )
+# Node.js runs the independent MCAP reader of the record tests; a machine that
+# already has node and npm (from anywhere) keeps them.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
