@@ -1,0 +1,915 @@
+#include "pomnet/mcap/mcap.hpp"
+
+#include <fcntl.h>
+#include <lz4frame.h>
+#include <unistd.h>
+#include <zstd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <set>
+
+namespace pomnet::mcap {
+namespace {
+
+// ---------------------------------------------------------------- encoding
+
+class Out {
+ public:
+  explicit Out(std::vector<std::uint8_t>& b) : b_(b) {}
+  void u8(std::uint8_t v) { b_.push_back(v); }
+  void u16(std::uint16_t v) { le(v, 2); }
+  void u32(std::uint32_t v) { le(v, 4); }
+  void u64(std::uint64_t v) { le(v, 8); }
+  void bytes(const void* p, std::size_t n) {
+    auto* c = static_cast<const std::uint8_t*>(p);
+    b_.insert(b_.end(), c, c + n);
+  }
+  void str(std::string_view s) {
+    u32(static_cast<std::uint32_t>(s.size()));
+    bytes(s.data(), s.size());
+  }
+  std::size_t size() const { return b_.size(); }
+  void patch_u32(std::size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) b_[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
+  }
+  void patch_u64(std::size_t at, std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) b_[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
+  }
+  // Starts a record; end_record() fills its length.
+  std::size_t begin_record(Opcode op) {
+    u8(static_cast<std::uint8_t>(op));
+    const std::size_t at = size();
+    u64(0);
+    return at;
+  }
+  void end_record(std::size_t at) { patch_u64(at, size() - at - 8); }
+
+ private:
+  void le(std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) b_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  std::vector<std::uint8_t>& b_;
+};
+
+void put_schema(Out& o, const Schema& s) {
+  auto r = o.begin_record(Opcode::kSchema);
+  o.u16(s.id);
+  o.str(s.name);
+  o.str(s.encoding);
+  o.u32(static_cast<std::uint32_t>(s.data.size()));
+  o.bytes(s.data.data(), s.data.size());
+  o.end_record(r);
+}
+
+void put_channel(Out& o, const Channel& c) {
+  auto r = o.begin_record(Opcode::kChannel);
+  o.u16(c.id);
+  o.u16(c.schema_id);
+  o.str(c.topic);
+  o.str(c.message_encoding);
+  const std::size_t len_at = o.size();
+  o.u32(0);
+  for (const auto& [k, v] : c.metadata) {
+    o.str(k);
+    o.str(v);
+  }
+  o.patch_u32(len_at, static_cast<std::uint32_t>(o.size() - len_at - 4));
+  o.end_record(r);
+}
+
+// ---------------------------------------------------------------- decoding
+
+class In {
+ public:
+  In(const std::uint8_t* p, std::size_t n, std::string what) : p_(p), n_(n), what_(std::move(what)) {}
+  bool ok() const { return ok_; }
+  const std::string& error() const { return error_; }
+  std::size_t left() const { return n_ - pos_; }
+  std::size_t pos() const { return pos_; }
+  std::uint8_t u8() { return static_cast<std::uint8_t>(le(1)); }
+  std::uint16_t u16() { return static_cast<std::uint16_t>(le(2)); }
+  std::uint32_t u32() { return static_cast<std::uint32_t>(le(4)); }
+  std::uint64_t u64() { return le(8); }
+  std::string str() {
+    const std::uint32_t n = u32();
+    return raw(n);
+  }
+  std::string raw(std::uint64_t n) {
+    if (!need(n)) return {};
+    std::string s(reinterpret_cast<const char*>(p_ + pos_), n);
+    pos_ += n;
+    return s;
+  }
+  const std::uint8_t* view(std::uint64_t n) {
+    if (!need(n)) return nullptr;
+    auto* v = p_ + pos_;
+    pos_ += n;
+    return v;
+  }
+  void fail(const std::string& why) {
+    if (ok_) error_ = what_ + ": " + why;
+    ok_ = false;
+  }
+
+ private:
+  bool need(std::uint64_t n) {
+    if (!ok_) return false;
+    if (n > left()) {
+      fail("field of " + std::to_string(n) + " bytes runs past the end of the record (" +
+           std::to_string(left()) + " left)");
+      return false;
+    }
+    return true;
+  }
+  std::uint64_t le(int n) {
+    if (!need(static_cast<std::uint64_t>(n))) return 0;
+    std::uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(p_[pos_ + i]) << (8 * i);
+    pos_ += n;
+    return v;
+  }
+  const std::uint8_t* p_;
+  std::size_t n_;
+  std::size_t pos_ = 0;
+  std::string what_;
+  bool ok_ = true;
+  std::string error_;
+};
+
+std::string at(std::uint64_t offset) { return "at byte " + std::to_string(offset); }
+
+Result<Schema> parse_schema(In& in) {
+  Schema s;
+  s.id = in.u16();
+  s.name = in.str();
+  s.encoding = in.str();
+  s.data = in.raw(in.u32());
+  if (!in.ok()) return Status::error(in.error());
+  return s;
+}
+
+Result<Channel> parse_channel(In& in) {
+  Channel c;
+  c.id = in.u16();
+  c.schema_id = in.u16();
+  c.topic = in.str();
+  c.message_encoding = in.str();
+  const std::uint32_t map_len = in.u32();
+  const std::size_t end = in.pos() + map_len;
+  if (in.ok() && map_len > in.left()) in.fail("metadata map runs past the record");
+  while (in.ok() && in.pos() < end) {
+    std::string k = in.str();
+    std::string v = in.str();
+    c.metadata[k] = v;
+  }
+  if (!in.ok()) return Status::error(in.error());
+  return c;
+}
+
+Result<std::map<std::uint16_t, std::uint64_t>> parse_u16_u64_map(In& in) {
+  std::map<std::uint16_t, std::uint64_t> m;
+  const std::uint32_t len = in.u32();
+  if (in.ok() && (len > in.left() || len % 10 != 0)) in.fail("bad map length " + std::to_string(len));
+  for (std::uint32_t i = 0; in.ok() && i < len / 10; ++i) {
+    const auto k = in.u16();
+    m[k] = in.u64();
+  }
+  if (!in.ok()) return Status::error(in.error());
+  return m;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- utilities
+
+std::string_view compression_name(Compression c) {
+  switch (c) {
+    case Compression::kZstd: return "zstd";
+    case Compression::kLz4: return "lz4";
+    case Compression::kNone: break;
+  }
+  return "";
+}
+
+std::optional<Compression> parse_compression(std::string_view name) {
+  if (name == "none" || name.empty()) return Compression::kNone;
+  if (name == "zstd") return Compression::kZstd;
+  if (name == "lz4") return Compression::kLz4;
+  return std::nullopt;
+}
+
+std::uint32_t crc32(const std::uint8_t* data, std::size_t size, std::uint32_t crc) {
+  static const auto table = [] {
+    std::array<std::array<std::uint32_t, 256>, 4> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[0][i] = c;
+    }
+    for (std::uint32_t i = 0; i < 256; ++i)
+      for (int s = 1; s < 4; ++s) t[s][i] = (t[s - 1][i] >> 8) ^ t[0][t[s - 1][i] & 0xFF];
+    return t;
+  }();
+  crc = ~crc;
+  std::size_t i = 0;
+  for (; i + 4 <= size; i += 4) {
+    crc ^= static_cast<std::uint32_t>(data[i]) | static_cast<std::uint32_t>(data[i + 1]) << 8 |
+           static_cast<std::uint32_t>(data[i + 2]) << 16 | static_cast<std::uint32_t>(data[i + 3]) << 24;
+    crc = table[3][crc & 0xFF] ^ table[2][(crc >> 8) & 0xFF] ^ table[1][(crc >> 16) & 0xFF] ^
+          table[0][crc >> 24];
+  }
+  for (; i < size; ++i) crc = table[0][(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
+  return ~crc;
+}
+
+// ---------------------------------------------------------------- FileSink
+
+FileSink::~FileSink() { (void)close(); }
+
+Status FileSink::open(const std::string& path) {
+  (void)close();
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) return Status::error("cannot create " + path + ": " + std::strerror(errno));
+  path_ = path;
+  return {};
+}
+
+Status FileSink::write(const std::uint8_t* data, std::size_t size) {
+  if (fd_ < 0) return Status::error("write to a closed file " + path_);
+  while (size > 0) {
+    const ssize_t n = ::write(fd_, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return Status::error("write to " + path_ + " failed: " + std::strerror(errno));
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return {};
+}
+
+Status FileSink::flush() { return {}; }  // write(2) already hands the bytes to the kernel
+
+Status FileSink::close() {
+  if (fd_ < 0) return {};
+  const int r = ::close(fd_);
+  fd_ = -1;
+  if (r != 0) return Status::error("closing " + path_ + " failed: " + std::strerror(errno));
+  return {};
+}
+
+// ---------------------------------------------------------------- Writer
+
+Writer::Writer(Sink& sink, WriterOptions options) : sink_(sink), options_(std::move(options)) {
+  std::vector<std::uint8_t> b;
+  Out o(b);
+  o.bytes(kMagic, sizeof kMagic);
+  auto r = o.begin_record(Opcode::kHeader);
+  o.str(options_.profile);
+  o.str(options_.library);
+  o.end_record(r);
+  status_ = emit(b);
+}
+
+Status Writer::emit(const std::vector<std::uint8_t>& bytes) {
+  Status s = sink_.write(bytes.data(), bytes.size());
+  if (!s.ok()) {
+    if (status_.ok()) status_ = s;
+    return s;
+  }
+  data_crc_ = crc32(bytes.data(), bytes.size(), data_crc_);
+  offset_ += bytes.size();
+  return {};
+}
+
+std::uint16_t Writer::add_schema(Schema schema) {
+  schema.id = static_cast<std::uint16_t>(schemas_.size() + 1);
+  schemas_.push_back(std::move(schema));
+  schema_written_.push_back(false);
+  ++stats_.schema_count;
+  return schemas_.back().id;
+}
+
+std::uint16_t Writer::add_channel(Channel channel) {
+  channel.id = static_cast<std::uint16_t>(channels_.size() + 1);
+  channels_.push_back(std::move(channel));
+  channel_written_.push_back(false);
+  ++stats_.channel_count;
+  return channels_.back().id;
+}
+
+Status Writer::write_schema_and_channel_records(std::uint16_t channel_id) {
+  // Outside chunks, in the data section, so that recovery finds them before
+  // the chunk that uses them.
+  std::vector<std::uint8_t> b;
+  Out o(b);
+  const Channel& c = channels_[channel_id - 1];
+  if (c.schema_id != 0 && !schema_written_[c.schema_id - 1]) {
+    put_schema(o, schemas_[c.schema_id - 1]);
+    schema_written_[c.schema_id - 1] = true;
+  }
+  put_channel(o, c);
+  channel_written_[channel_id - 1] = true;
+  return emit(b);
+}
+
+Status Writer::write(const Message& m) {
+  return write(m.channel_id, m.sequence, m.log_time, m.publish_time,
+               reinterpret_cast<const std::uint8_t*>(m.data.data()), m.data.size());
+}
+
+Status Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
+                     std::uint64_t publish_time, const std::uint8_t* data, std::size_t size) {
+  if (closed_) return Status::error("mcap write after close");
+  if (!status_.ok()) return status_;
+  if (channel_id == 0 || channel_id > channels_.size())
+    return Status::error("mcap write: unknown channel id " + std::to_string(channel_id));
+  const Channel& c = channels_[channel_id - 1];
+  if (c.schema_id > schemas_.size())
+    return Status::error("mcap channel " + c.topic + ": unknown schema id " + std::to_string(c.schema_id));
+  if (!channel_written_[channel_id - 1]) {
+    // The chunk so far must precede the new channel record? No: records in
+    // the data section may come in any order as long as a channel precedes
+    // the chunks using it. Flush the open chunk first so that holds.
+    if (auto s = flush_chunk(); !s.ok()) return s;
+    if (auto s = write_schema_and_channel_records(channel_id); !s.ok()) return s;
+  }
+  Out o(chunk_);
+  const std::uint64_t offset_in_chunk = chunk_.size();
+  o.u8(static_cast<std::uint8_t>(Opcode::kMessage));
+  o.u64(2 + 4 + 8 + 8 + size);
+  o.u16(channel_id);
+  o.u32(sequence);
+  o.u64(log_time);
+  o.u64(publish_time);
+  o.bytes(data, size);
+  if (!chunk_has_messages_) {
+    chunk_start_ = chunk_end_ = log_time;
+    chunk_has_messages_ = true;
+  }
+  chunk_start_ = std::min(chunk_start_, log_time);
+  chunk_end_ = std::max(chunk_end_, log_time);
+  chunk_index_entries_[channel_id].emplace_back(log_time, offset_in_chunk);
+  ++chunk_message_count_;
+  if (chunk_.size() >= options_.chunk_size) return flush_chunk();
+  return {};
+}
+
+Status Writer::flush_chunk() {
+  if (!status_.ok()) return status_;
+  if (chunk_.empty()) return {};
+  std::vector<std::uint8_t> compressed;
+  const std::uint8_t* payload = chunk_.data();
+  std::size_t payload_size = chunk_.size();
+  if (options_.compression == Compression::kZstd) {
+    compressed.resize(ZSTD_compressBound(chunk_.size()));
+    const std::size_t n =
+        ZSTD_compress(compressed.data(), compressed.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
+    if (ZSTD_isError(n)) return status_ = Status::error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
+    compressed.resize(n);
+    payload = compressed.data();
+    payload_size = n;
+  } else if (options_.compression == Compression::kLz4) {
+    LZ4F_preferences_t prefs{};
+    prefs.frameInfo.contentSize = chunk_.size();
+    compressed.resize(LZ4F_compressFrameBound(chunk_.size(), &prefs));
+    const std::size_t n = LZ4F_compressFrame(compressed.data(), compressed.size(), chunk_.data(), chunk_.size(), &prefs);
+    if (LZ4F_isError(n)) return status_ = Status::error(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));
+    compressed.resize(n);
+    payload = compressed.data();
+    payload_size = n;
+  }
+  std::vector<std::uint8_t> b;
+  b.reserve(payload_size + 64);
+  Out o(b);
+  ChunkIndex idx;
+  idx.message_start_time = chunk_start_;
+  idx.message_end_time = chunk_end_;
+  idx.chunk_start_offset = offset_;
+  idx.compression = std::string(compression_name(options_.compression));
+  idx.compressed_size = payload_size;
+  idx.uncompressed_size = chunk_.size();
+  auto r = o.begin_record(Opcode::kChunk);
+  o.u64(chunk_start_);
+  o.u64(chunk_end_);
+  o.u64(chunk_.size());
+  o.u32(crc32(chunk_.data(), chunk_.size()));
+  o.str(idx.compression);
+  o.u64(payload_size);
+  o.bytes(payload, payload_size);
+  o.end_record(r);
+  idx.chunk_length = b.size();
+  const std::uint64_t index_start = offset_ + b.size();
+  for (const auto& [channel, entries] : chunk_index_entries_) {
+    idx.message_index_offsets[channel] = offset_ + b.size();
+    auto mr = o.begin_record(Opcode::kMessageIndex);
+    o.u16(channel);
+    o.u32(static_cast<std::uint32_t>(entries.size() * 16));
+    for (const auto& [t, off] : entries) {
+      o.u64(t);
+      o.u64(off);
+    }
+    o.end_record(mr);
+  }
+  idx.message_index_length = offset_ + b.size() - index_start;
+  chunk_.clear();
+  chunk_has_messages_ = false;
+  const std::uint64_t n_messages = chunk_message_count_;
+  chunk_message_count_ = 0;
+  if (auto s = emit(b); !s.ok()) {  // the chunk's messages are lost, not counted
+    chunk_index_entries_.clear();
+    return s;
+  }
+  if (stats_.message_count == 0) {
+    stats_.message_start_time = idx.message_start_time;
+    stats_.message_end_time = idx.message_end_time;
+  }
+  stats_.message_count += n_messages;
+  stats_.message_start_time = std::min(stats_.message_start_time, idx.message_start_time);
+  stats_.message_end_time = std::max(stats_.message_end_time, idx.message_end_time);
+  for (const auto& [channel, entries] : chunk_index_entries_) stats_.channel_message_counts[channel] += entries.size();
+  chunk_index_entries_.clear();
+  chunk_indexes_.push_back(std::move(idx));
+  ++stats_.chunk_count;
+  if (auto s = sink_.flush(); !s.ok()) return status_ = s;
+  return {};
+}
+
+Status Writer::close() {
+  if (closed_) return status_;
+  closed_ = true;
+  Status first = status_;
+  if (first.ok()) first = flush_chunk();
+  // After a failed write the sink is probably full or broken; still try to
+  // end the file (DataEnd + empty summary is small) so that it stays a valid
+  // MCAP up to its last complete chunk.
+  if (!first.ok()) status_ = Status::ok_status();
+  std::vector<std::uint8_t> b;
+  Out o(b);
+  auto r = o.begin_record(Opcode::kDataEnd);
+  o.u32(data_crc_);
+  o.end_record(r);
+  const std::uint64_t summary_start = offset_ + b.size();
+  struct Group {
+    Opcode op;
+    std::uint64_t start, length;
+  };
+  std::vector<Group> groups;
+  auto group = [&](Opcode op, auto&& fill) {
+    const std::uint64_t start = offset_ + b.size();
+    fill();
+    const std::uint64_t len = offset_ + b.size() - start;
+    if (len > 0) groups.push_back({op, start, len});
+  };
+  group(Opcode::kSchema, [&] {
+    for (const auto& s : schemas_) put_schema(o, s);
+  });
+  group(Opcode::kChannel, [&] {
+    for (const auto& c : channels_) put_channel(o, c);
+  });
+  group(Opcode::kStatistics, [&] {
+    auto sr = o.begin_record(Opcode::kStatistics);
+    o.u64(stats_.message_count);
+    o.u16(stats_.schema_count);
+    o.u32(stats_.channel_count);
+    o.u32(stats_.attachment_count);
+    o.u32(stats_.metadata_count);
+    o.u32(stats_.chunk_count);
+    o.u64(stats_.message_start_time);
+    o.u64(stats_.message_end_time);
+    o.u32(static_cast<std::uint32_t>(stats_.channel_message_counts.size() * 10));
+    for (const auto& [k, v] : stats_.channel_message_counts) {
+      o.u16(k);
+      o.u64(v);
+    }
+    o.end_record(sr);
+  });
+  group(Opcode::kChunkIndex, [&] {
+    for (const auto& c : chunk_indexes_) {
+      auto cr = o.begin_record(Opcode::kChunkIndex);
+      o.u64(c.message_start_time);
+      o.u64(c.message_end_time);
+      o.u64(c.chunk_start_offset);
+      o.u64(c.chunk_length);
+      o.u32(static_cast<std::uint32_t>(c.message_index_offsets.size() * 10));
+      for (const auto& [k, v] : c.message_index_offsets) {
+        o.u16(k);
+        o.u64(v);
+      }
+      o.u64(c.message_index_length);
+      o.str(c.compression);
+      o.u64(c.compressed_size);
+      o.u64(c.uncompressed_size);
+      o.end_record(cr);
+    }
+  });
+  const std::uint64_t summary_offset_start = offset_ + b.size();
+  for (const auto& g : groups) {
+    auto gr = o.begin_record(Opcode::kSummaryOffset);
+    o.u8(static_cast<std::uint8_t>(g.op));
+    o.u64(g.start);
+    o.u64(g.length);
+    o.end_record(gr);
+  }
+  const std::size_t summary_begin_in_b = static_cast<std::size_t>(summary_start - offset_);
+  o.u8(static_cast<std::uint8_t>(Opcode::kFooter));
+  o.u64(8 + 8 + 4);
+  o.u64(summary_start);
+  o.u64(summary_offset_start);
+  // The summary CRC covers the summary, the summary offsets and the footer up
+  // to (not including) the CRC field itself.
+  const std::uint32_t summary_crc = crc32(b.data() + summary_begin_in_b, b.size() - summary_begin_in_b);
+  o.u32(summary_crc);
+  o.bytes(kMagic, sizeof kMagic);
+  Status s = sink_.write(b.data(), b.size());
+  if (s.ok()) {
+    offset_ += b.size();
+    s = sink_.flush();
+  }
+  if (!first.ok()) {
+    status_ = first;
+    if (!s.ok()) status_.message += "; the file could not be ended either (" + s.message + ")";
+    return status_;
+  }
+  status_ = s;
+  return status_;
+}
+
+// ---------------------------------------------------------------- reading
+
+namespace {
+
+struct RecordView {
+  Opcode op;
+  std::uint64_t offset;  // of the opcode
+  const std::uint8_t* body;
+  std::uint64_t length;
+};
+
+// Next record at `pos` in [0, size); nullopt with a reason when it does not fit.
+std::optional<RecordView> record_at(const std::uint8_t* d, std::size_t size, std::uint64_t pos, std::string& why) {
+  if (pos + 9 > size) {
+    why = "record header " + at(pos) + " cut off (file is " + std::to_string(size) + " bytes)";
+    return std::nullopt;
+  }
+  std::uint64_t len = 0;
+  for (int i = 0; i < 8; ++i) len |= static_cast<std::uint64_t>(d[pos + 1 + i]) << (8 * i);
+  if (len > size - pos - 9) {
+    why = "record (opcode 0x" + [&] {
+      char h[3];
+      std::snprintf(h, sizeof h, "%02x", d[pos]);
+      return std::string(h);
+    }() + ") " + at(pos) + " claims " + std::to_string(len) + " bytes, only " + std::to_string(size - pos - 9) +
+          " remain";
+    return std::nullopt;
+  }
+  return RecordView{static_cast<Opcode>(d[pos]), pos, d + pos + 9, len};
+}
+
+Status decompress(const std::string& compression, const std::uint8_t* src, std::size_t n, std::uint64_t expected,
+                  std::vector<std::uint8_t>& out, std::uint64_t offset) {
+  if (expected > (std::uint64_t{1} << 34))
+    return Status::error("chunk " + at(offset) + ": implausible uncompressed size " + std::to_string(expected));
+  out.resize(expected);
+  if (compression.empty()) {
+    if (n != expected)
+      return Status::error("chunk " + at(offset) + ": uncompressed chunk of " + std::to_string(n) +
+                           " bytes, header says " + std::to_string(expected));
+    std::memcpy(out.data(), src, n);
+    return {};
+  }
+  if (compression == "zstd") {
+    const std::size_t r = ZSTD_decompress(out.data(), out.size(), src, n);
+    if (ZSTD_isError(r)) return Status::error("chunk " + at(offset) + ": zstd: " + ZSTD_getErrorName(r));
+    if (r != expected)
+      return Status::error("chunk " + at(offset) + ": zstd gave " + std::to_string(r) + " bytes, header says " +
+                           std::to_string(expected));
+    return {};
+  }
+  if (compression == "lz4") {
+    LZ4F_dctx* ctx = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)))
+      return Status::error("lz4: cannot create a context");
+    std::size_t in_pos = 0, out_pos = 0;
+    std::string err;
+    while (in_pos < n) {
+      std::size_t src_size = n - in_pos, dst_size = out.size() - out_pos;
+      const std::size_t r = LZ4F_decompress(ctx, out.data() + out_pos, &dst_size, src + in_pos, &src_size, nullptr);
+      if (LZ4F_isError(r)) {
+        err = LZ4F_getErrorName(r);
+        break;
+      }
+      in_pos += src_size;
+      out_pos += dst_size;
+      if (r == 0) break;
+      if (src_size == 0 && dst_size == 0) {
+        err = "no progress (output larger than the header says?)";
+        break;
+      }
+    }
+    LZ4F_freeDecompressionContext(ctx);
+    if (!err.empty()) return Status::error("chunk " + at(offset) + ": lz4: " + err);
+    if (out_pos != expected)
+      return Status::error("chunk " + at(offset) + ": lz4 gave " + std::to_string(out_pos) + " bytes, header says " +
+                           std::to_string(expected));
+    return {};
+  }
+  return Status::error("chunk " + at(offset) + ": unsupported compression \"" + compression + "\"");
+}
+
+struct ChunkInfo {
+  std::uint64_t start = 0, end = 0, uncompressed_size = 0;
+  std::uint32_t crc = 0;
+  std::string compression;
+  std::uint64_t compressed_size = 0;
+};
+
+// Parses a chunk record, checks its CRC, and appends its messages.
+Status read_chunk(const RecordView& r, File& file, bool messages, ChunkInfo& info) {
+  In in(r.body, r.length, "chunk " + at(r.offset));
+  info.start = in.u64();
+  info.end = in.u64();
+  info.uncompressed_size = in.u64();
+  info.crc = in.u32();
+  info.compression = in.str();
+  info.compressed_size = in.u64();
+  const std::uint8_t* payload = in.view(info.compressed_size);
+  if (!in.ok()) return Status::error(in.error());
+  std::vector<std::uint8_t> records;
+  if (auto s = decompress(info.compression, payload, info.compressed_size, info.uncompressed_size, records, r.offset);
+      !s.ok())
+    return s;
+  if (info.crc != 0) {
+    const std::uint32_t got = crc32(records.data(), records.size());
+    if (got != info.crc) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, ": CRC mismatch (stored %08x, computed %08x)", info.crc, got);
+      return Status::error("chunk " + at(r.offset) + buf);
+    }
+  }
+  file.chunk_compressed_bytes += info.compressed_size;
+  file.chunk_uncompressed_bytes += info.uncompressed_size;
+  ++file.chunk_compressions[info.compression.empty() ? "none" : info.compression];
+  std::uint64_t pos = 0;
+  std::string why;
+  while (pos < records.size()) {
+    auto rec = record_at(records.data(), records.size(), pos, why);
+    if (!rec) return Status::error("inside chunk " + at(r.offset) + ": " + why);
+    const std::string where = "record " + at(pos) + " of chunk " + at(r.offset);
+    if (rec->op == Opcode::kMessage) {
+      if (rec->length < 22) return Status::error(where + ": message record too short");
+      if (messages) {
+        In m(rec->body, rec->length, where);
+        Message msg;
+        msg.channel_id = m.u16();
+        msg.sequence = m.u32();
+        msg.log_time = m.u64();
+        msg.publish_time = m.u64();
+        msg.data = m.raw(m.left());
+        if (!file.channels.count(msg.channel_id))
+          return Status::error(where + ": message on unknown channel " + std::to_string(msg.channel_id));
+        file.messages.push_back(std::move(msg));
+      }
+    } else if (rec->op == Opcode::kSchema) {
+      In s(rec->body, rec->length, where);
+      auto schema = parse_schema(s);
+      if (!schema) return schema.status();
+      file.schemas[schema->id] = *schema;
+    } else if (rec->op == Opcode::kChannel) {
+      In s(rec->body, rec->length, where);
+      auto ch = parse_channel(s);
+      if (!ch) return ch.status();
+      file.channels[ch->id] = *ch;
+    }
+    pos = rec->offset + 9 + rec->length;
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<File> read(const std::uint8_t* d, std::size_t size, const ReadOptions& options) {
+  File file;
+  file.file_size = size;
+  if (size < 8 || std::memcmp(d, kMagic, 8) != 0)
+    return Status::error("not an MCAP file: the first 8 bytes are not the MCAP magic");
+  // Is the file complete? Footer is opcode(1)+len(8)+20 bytes, then magic.
+  constexpr std::size_t kFooterRecord = 1 + 8 + 20;
+  bool complete = size >= 8 + kFooterRecord + 8 && std::memcmp(d + size - 8, kMagic, 8) == 0 &&
+                  d[size - 8 - kFooterRecord] == static_cast<std::uint8_t>(Opcode::kFooter);
+  std::uint64_t summary_start = 0, summary_offset_start = 0;
+  std::uint32_t summary_crc = 0;
+  const std::uint64_t footer_at = size - 8 - kFooterRecord;
+  if (complete) {
+    In f(d + footer_at + 9, 20, "footer " + at(footer_at));
+    summary_start = f.u64();
+    summary_offset_start = f.u64();
+    summary_crc = f.u32();
+    if (summary_start > footer_at || summary_offset_start > footer_at)
+      return Status::error("footer " + at(footer_at) + ": summary offset " + std::to_string(summary_start) +
+                           " points past the footer");
+    if (summary_crc != 0 && summary_start != 0) {
+      const std::uint32_t got = crc32(d + summary_start, footer_at + 9 + 16 - summary_start);
+      if (got != summary_crc) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "summary CRC mismatch (stored %08x, computed %08x)", summary_crc, got);
+        return Status::error(std::string(buf) + " in the summary starting " + at(summary_start));
+      }
+    }
+  } else if (!options.allow_recovery) {
+    return Status::error("MCAP file of " + std::to_string(size) + " bytes has no footer: truncated");
+  }
+
+  // Linear scan of the data section.
+  std::uint64_t pos = 8;
+  std::string why;
+  bool first = true;
+  bool data_end = false;
+  std::vector<ChunkIndex> scanned_chunks;
+  Statistics computed;
+  std::uint64_t last_good = 8;
+  while (true) {
+    if (complete && pos >= footer_at) break;
+    auto r = record_at(d, size, pos, why);
+    if (!r) {
+      if (complete) return Status::error(why);
+      file.recovered = true;
+      file.recovery_note = "no footer (truncated file); read up to " + at(last_good) + " of " +
+                           std::to_string(size) + ": " + why;
+      break;
+    }
+    if (first) {
+      if (r->op != Opcode::kHeader) return Status::error("the first record is not a Header " + at(pos));
+      In h(r->body, r->length, "header");
+      file.header.profile = h.str();
+      file.header.library = h.str();
+      if (!h.ok()) return Status::error(h.error());
+      first = false;
+    } else if (r->op == Opcode::kDataEnd) {
+      In e(r->body, r->length, "data end " + at(pos));
+      const std::uint32_t stored = e.u32();
+      if (!e.ok()) return Status::error(e.error());
+      if (stored != 0) {
+        const std::uint32_t got = crc32(d, pos);
+        if (got != stored) {
+          char buf[96];
+          std::snprintf(buf, sizeof buf, "data section CRC mismatch (stored %08x, computed %08x)", stored, got);
+          return Status::error(buf);
+        }
+      }
+      data_end = true;
+      break;
+    } else if (r->op == Opcode::kChunk) {
+      ChunkInfo info;
+      const std::size_t before = file.messages.size();
+      if (auto s = read_chunk(*r, file, options.messages || !complete, info); !s.ok()) {
+        if (complete) return s;
+        file.messages.resize(before);
+        file.recovered = true;
+        file.recovery_note = "no footer (truncated file); stopped " + at(pos) + ": " + s.message;
+        break;
+      }
+      ChunkIndex ci;
+      ci.message_start_time = info.start;
+      ci.message_end_time = info.end;
+      ci.chunk_start_offset = pos;
+      ci.chunk_length = 9 + r->length;
+      ci.compression = info.compression;
+      ci.compressed_size = info.compressed_size;
+      ci.uncompressed_size = info.uncompressed_size;
+      scanned_chunks.push_back(ci);
+      ++computed.chunk_count;
+      for (std::size_t i = before; i < file.messages.size(); ++i) {
+        const auto& m = file.messages[i];
+        if (computed.message_count == 0) computed.message_start_time = computed.message_end_time = m.log_time;
+        ++computed.message_count;
+        computed.message_start_time = std::min(computed.message_start_time, m.log_time);
+        computed.message_end_time = std::max(computed.message_end_time, m.log_time);
+        ++computed.channel_message_counts[m.channel_id];
+      }
+    } else if (r->op == Opcode::kSchema || r->op == Opcode::kChannel) {
+      In s(r->body, r->length, std::string(r->op == Opcode::kSchema ? "schema" : "channel") + " record " + at(pos));
+      if (r->op == Opcode::kSchema) {
+        auto sc = parse_schema(s);
+        if (!sc) return sc.status();
+        file.schemas[sc->id] = *sc;
+      } else {
+        auto ch = parse_channel(s);
+        if (!ch) return ch.status();
+        file.channels[ch->id] = *ch;
+      }
+    } else if (r->op == Opcode::kMessage) {
+      In m(r->body, r->length, "message " + at(pos));
+      Message msg;
+      msg.channel_id = m.u16();
+      msg.sequence = m.u32();
+      msg.log_time = m.u64();
+      msg.publish_time = m.u64();
+      msg.data = m.raw(m.left());
+      if (!m.ok()) return Status::error(m.error());
+      if (computed.message_count == 0) computed.message_start_time = computed.message_end_time = msg.log_time;
+      ++computed.message_count;
+      computed.message_start_time = std::min(computed.message_start_time, msg.log_time);
+      computed.message_end_time = std::max(computed.message_end_time, msg.log_time);
+      ++computed.channel_message_counts[msg.channel_id];
+      if (options.messages || !complete) file.messages.push_back(std::move(msg));
+    } else if (r->op == Opcode::kFooter || r->op == Opcode::kHeader) {
+      return Status::error("unexpected " + std::string(r->op == Opcode::kFooter ? "Footer" : "Header") +
+                           " record in the data section " + at(pos));
+    }
+    // Message index, attachments, metadata and unknown opcodes are skipped.
+    pos = r->offset + 9 + r->length;
+    last_good = pos;
+  }
+  if (first) return Status::error("MCAP file has no Header record");
+  if (complete && !data_end) return Status::error("MCAP file has a footer but no DataEnd record");
+  if (!complete && !file.recovered) {
+    file.recovered = true;
+    file.recovery_note = "no footer (truncated file)";
+  }
+
+  if (complete && summary_start != 0) {
+    // Parse the summary section and check it against the data section.
+    std::uint64_t p = summary_start;
+    const std::uint64_t end = summary_offset_start != 0 ? summary_offset_start : footer_at;
+    bool have_stats = false;
+    while (p < end) {
+      auto r = record_at(d, end, p, why);
+      if (!r) return Status::error("summary: " + why);
+      const std::string where = "summary record " + at(p);
+      In in(r->body, r->length, where);
+      if (r->op == Opcode::kSchema) {
+        auto s = parse_schema(in);
+        if (!s) return s.status();
+        file.schemas[s->id] = *s;
+      } else if (r->op == Opcode::kChannel) {
+        auto c = parse_channel(in);
+        if (!c) return c.status();
+        file.channels[c->id] = *c;
+      } else if (r->op == Opcode::kStatistics) {
+        Statistics& s = file.statistics;
+        s.message_count = in.u64();
+        s.schema_count = in.u16();
+        s.channel_count = in.u32();
+        s.attachment_count = in.u32();
+        s.metadata_count = in.u32();
+        s.chunk_count = in.u32();
+        s.message_start_time = in.u64();
+        s.message_end_time = in.u64();
+        auto m = parse_u16_u64_map(in);
+        if (!m) return m.status();
+        s.channel_message_counts = *m;
+        have_stats = true;
+      } else if (r->op == Opcode::kChunkIndex) {
+        ChunkIndex c;
+        c.message_start_time = in.u64();
+        c.message_end_time = in.u64();
+        c.chunk_start_offset = in.u64();
+        c.chunk_length = in.u64();
+        auto m = parse_u16_u64_map(in);
+        if (!m) return m.status();
+        c.message_index_offsets = *m;
+        c.message_index_length = in.u64();
+        c.compression = in.str();
+        c.compressed_size = in.u64();
+        c.uncompressed_size = in.u64();
+        if (!in.ok()) return Status::error(in.error());
+        if (c.chunk_start_offset + c.chunk_length > summary_start ||
+            d[c.chunk_start_offset] != static_cast<std::uint8_t>(Opcode::kChunk))
+          return Status::error(where + ": chunk index points " + at(c.chunk_start_offset) +
+                               ", where there is no chunk");
+        file.chunk_indexes.push_back(c);
+      }
+      if (!in.ok()) return Status::error(in.error());
+      p = r->offset + 9 + r->length;
+    }
+    if (have_stats && options.messages && file.statistics.message_count != computed.message_count)
+      return Status::error("summary statistics count " + std::to_string(file.statistics.message_count) +
+                           " messages, the data section holds " + std::to_string(computed.message_count));
+    if (!have_stats) file.statistics = computed;
+    file.has_summary = true;
+  } else {
+    file.chunk_indexes = scanned_chunks;
+    file.statistics = computed;
+    file.statistics.schema_count = static_cast<std::uint16_t>(file.schemas.size());
+    file.statistics.channel_count = static_cast<std::uint32_t>(file.channels.size());
+  }
+  if (!options.messages) file.messages.clear();
+  return file;
+}
+
+Result<File> read_file(const std::string& path, const ReadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::error("cannot open " + path + ": " + std::strerror(errno));
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return Status::error("cannot read " + path);
+  auto r = read(bytes, options);
+  if (!r) return Status::error(path + ": " + r.error());
+  return r;
+}
+
+}  // namespace pomnet::mcap

@@ -1,0 +1,265 @@
+// pomnet::mcap on in-memory buffers: round trip per compression, corrupt
+// bytes, truncated files recovered up to the last complete chunk.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "pomnet/mcap/mcap.hpp"
+
+namespace pomnet::mcap {
+namespace {
+
+WriterOptions options(Compression c, std::size_t chunk_size) {
+  WriterOptions o;
+  o.compression = c;
+  o.chunk_size = chunk_size;
+  return o;
+}
+
+struct Written {
+  std::vector<std::uint8_t> bytes;
+  std::vector<Message> messages;
+};
+
+Written write_file(Compression c, std::size_t chunk_size, int n, bool close = true) {
+  BufferSink sink;
+  Writer w(sink, options(c, chunk_size));
+  const auto s1 = w.add_schema(Schema{0, "pomnet::A", "omgidl", "module pomnet { struct A { long x; }; };"});
+  const auto s2 = w.add_schema(Schema{0, "pomnet::B", "omgidl", "module pomnet { struct B { double y; }; };"});
+  const auto c1 = w.add_channel(Channel{0, s1, "a", "cdr", {{"qos", "sensor"}}});
+  const auto c2 = w.add_channel(Channel{0, s2, "b", "cdr", {}});
+  Written out;
+  for (int i = 0; i < n; ++i) {
+    Message m;
+    m.channel_id = (i % 3 == 0) ? c2 : c1;
+    m.sequence = static_cast<std::uint32_t>(i);
+    m.log_time = 1'000'000'000ull + static_cast<std::uint64_t>(i) * 40'000'000ull;
+    m.publish_time = m.log_time - 5;
+    m.data = std::string(static_cast<std::size_t>(10 + i % 50), static_cast<char>('a' + i % 26));
+    EXPECT_TRUE(w.write(m).ok());
+    out.messages.push_back(m);
+  }
+  if (close) {
+    EXPECT_TRUE(w.close().ok());
+  } else {
+    EXPECT_TRUE(w.flush_chunk().ok());
+  }
+  out.bytes = sink.data();
+  return out;
+}
+
+void expect_same(const std::vector<Message>& a, const std::vector<Message>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].channel_id, b[i].channel_id) << i;
+    EXPECT_EQ(a[i].sequence, b[i].sequence) << i;
+    EXPECT_EQ(a[i].log_time, b[i].log_time) << i;
+    EXPECT_EQ(a[i].publish_time, b[i].publish_time) << i;
+    EXPECT_EQ(a[i].data, b[i].data) << i;
+  }
+}
+
+class RoundTrip : public ::testing::TestWithParam<Compression> {};
+
+TEST_P(RoundTrip, EveryMessageSchemaAndChannelComesBack) {
+  auto w = write_file(GetParam(), 1024, 500);
+  auto f = read(w.bytes);
+  ASSERT_TRUE(f.ok()) << f.error();
+  EXPECT_TRUE(f->has_summary);
+  EXPECT_FALSE(f->recovered);
+  expect_same(f->messages, w.messages);
+  ASSERT_EQ(f->schemas.size(), 2u);
+  EXPECT_EQ(f->schemas.at(1).name, "pomnet::A");
+  EXPECT_EQ(f->schemas.at(2).encoding, "omgidl");
+  ASSERT_EQ(f->channels.size(), 2u);
+  EXPECT_EQ(f->channels.at(1).metadata.at("qos"), "sensor");
+  EXPECT_EQ(f->channels.at(2).topic, "b");
+  EXPECT_EQ(f->statistics.message_count, 500u);
+  EXPECT_EQ(f->statistics.channel_message_counts.at(2), 167u);
+  EXPECT_EQ(f->statistics.message_start_time, 1'000'000'000ull);
+  EXPECT_EQ(f->statistics.message_end_time, 1'000'000'000ull + 499ull * 40'000'000ull);
+  EXPECT_GT(f->chunk_indexes.size(), 5u);  // 1 KiB chunks
+  EXPECT_EQ(f->statistics.chunk_count, f->chunk_indexes.size());
+  // Chunk indexes point at chunks and their message indexes.
+  for (const auto& ci : f->chunk_indexes) {
+    EXPECT_EQ(w.bytes[ci.chunk_start_offset], 0x06);
+    for (const auto& [ch, off] : ci.message_index_offsets) EXPECT_EQ(w.bytes[off], 0x07) << ch;
+    EXPECT_EQ(ci.compression, std::string(compression_name(GetParam())));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Compressions, RoundTrip,
+                         ::testing::Values(Compression::kNone, Compression::kZstd, Compression::kLz4));
+
+TEST(Mcap, Crc32IsIeee) {
+  const std::string s = "123456789";
+  EXPECT_EQ(crc32(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()), 0xCBF43926u);
+  // Incremental equals one-shot.
+  const auto* p = reinterpret_cast<const std::uint8_t*>(s.data());
+  EXPECT_EQ(crc32(p + 4, 5, crc32(p, 4)), 0xCBF43926u);
+}
+
+TEST(Mcap, LayoutStartsAndEndsWithMagicAndHasSummaryOffsets) {
+  auto w = write_file(Compression::kNone, 1 << 20, 10);
+  ASSERT_GT(w.bytes.size(), 16u);
+  EXPECT_TRUE(std::equal(kMagic, kMagic + 8, w.bytes.begin()));
+  EXPECT_TRUE(std::equal(kMagic, kMagic + 8, w.bytes.end() - 8));
+  EXPECT_EQ(w.bytes[8], 0x01);                        // Header
+  EXPECT_EQ(w.bytes[w.bytes.size() - 8 - 29], 0x02);  // Footer
+  // Summary offset start from the footer points at a Summary Offset record.
+  std::uint64_t so = 0;
+  for (int i = 0; i < 8; ++i) so |= std::uint64_t{w.bytes[w.bytes.size() - 8 - 20 + 8 + i]} << (8 * i);
+  EXPECT_EQ(w.bytes[so], 0x0E);
+}
+
+TEST(Mcap, EmptyFileIsValid) {
+  BufferSink sink;
+  Writer w(sink);
+  ASSERT_TRUE(w.close().ok());
+  auto f = read(sink.data());
+  ASSERT_TRUE(f.ok()) << f.error();
+  EXPECT_TRUE(f->has_summary);
+  EXPECT_EQ(f->statistics.message_count, 0u);
+}
+
+TEST(Mcap, CorruptChunkByteIsACrcError) {
+  auto w = write_file(Compression::kNone, 1024, 100);
+  auto f0 = read(w.bytes);
+  ASSERT_TRUE(f0.ok());
+  auto bytes = w.bytes;
+  const auto& ci = f0->chunk_indexes.at(1);
+  bytes[ci.chunk_start_offset + ci.chunk_length - 3] ^= 0xFF;  // a payload byte
+  auto f = read(bytes);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().find("CRC mismatch"), std::string::npos) << f.error();
+  EXPECT_NE(f.error().find(std::to_string(ci.chunk_start_offset)), std::string::npos) << f.error();
+}
+
+TEST(Mcap, CorruptCompressedChunkIsAnError) {
+  auto w = write_file(Compression::kZstd, 1024, 100);
+  auto f0 = read(w.bytes);
+  ASSERT_TRUE(f0.ok());
+  auto bytes = w.bytes;
+  const auto& ci = f0->chunk_indexes.at(0);
+  bytes[ci.chunk_start_offset + ci.chunk_length - 10] ^= 0x5A;
+  auto f = read(bytes);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().find("chunk at byte"), std::string::npos) << f.error();
+}
+
+TEST(Mcap, CorruptRecordLengthIsAnError) {
+  auto w = write_file(Compression::kNone, 1024, 100);
+  auto bytes = w.bytes;
+  bytes[8 + 1 + 7] = 0x7F;  // Header length's top byte: absurd
+  auto f = read(bytes);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().find("claims"), std::string::npos) << f.error();
+}
+
+TEST(Mcap, CorruptSummaryIsAnError) {
+  auto w = write_file(Compression::kNone, 1024, 100);
+  auto bytes = w.bytes;
+  bytes[bytes.size() - 8 - 29 - 5] ^= 0x01;  // inside the summary offsets
+  auto f = read(bytes);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().find("summary CRC mismatch"), std::string::npos) << f.error();
+}
+
+TEST(Mcap, NotMcapIsAnError) {
+  std::vector<std::uint8_t> junk(100, 'x');
+  auto f = read(junk);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().find("magic"), std::string::npos);
+  EXPECT_FALSE(read(junk.data(), 0).ok());
+}
+
+TEST(Mcap, FileWithoutSummaryIsRecoveredUpToLastCompleteChunk) {
+  // A killed writer: chunks on disk, no DataEnd/summary/footer.
+  auto w = write_file(Compression::kLz4, 1024, 300, /*close=*/false);
+  auto f = read(w.bytes);
+  ASSERT_TRUE(f.ok()) << f.error();
+  EXPECT_TRUE(f->recovered);
+  EXPECT_FALSE(f->has_summary);
+  expect_same(f->messages, w.messages);
+  EXPECT_EQ(f->statistics.message_count, 300u);
+  EXPECT_EQ(f->channels.size(), 2u);
+  EXPECT_EQ(f->schemas.size(), 2u);
+}
+
+TEST(Mcap, TruncatedAnywhereKeepsEveryCompleteChunk) {
+  auto w = write_file(Compression::kZstd, 512, 300);
+  auto full = read(w.bytes);
+  ASSERT_TRUE(full.ok());
+  for (std::size_t cut = 9; cut < w.bytes.size() - 1; cut += 37) {
+    auto f = read(w.bytes.data(), cut);
+    if (cut < 8 + 9) continue;  // not even a header
+    ASSERT_TRUE(f.ok()) << "cut " << cut << ": " << f.error();
+    EXPECT_TRUE(f->recovered);
+    std::size_t expected = 0;
+    // Every message of every chunk that ends before the cut is there, in order.
+    std::uint64_t count = 0;
+    for (const auto& ci : full->chunk_indexes)
+      if (ci.chunk_start_offset + ci.chunk_length <= cut) ++expected;
+    EXPECT_EQ(f->chunk_indexes.size(), expected) << cut;
+    count = f->messages.size();
+    ASSERT_LE(count, w.messages.size());
+    for (std::size_t i = 0; i < count; ++i) EXPECT_EQ(f->messages[i].data, w.messages[i].data);
+  }
+}
+
+TEST(Mcap, TruncationRefusedWhenRecoveryIsOff) {
+  auto w = write_file(Compression::kNone, 1024, 50);
+  auto f = read(w.bytes.data(), w.bytes.size() - 3, ReadOptions{true, false});
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().find("truncated"), std::string::npos);
+}
+
+TEST(Mcap, UnknownChannelIsRefused) {
+  BufferSink sink;
+  Writer w(sink);
+  EXPECT_FALSE(w.write(Message{3, 0, 0, 0, {}}).ok());
+}
+
+TEST(Mcap, WriteErrorStillEndsTheFile) {
+  // A sink that fails after a budget (a full disk) keeps what it took.
+  class FullSink final : public Sink {
+   public:
+    explicit FullSink(std::size_t budget) : budget_(budget) {}
+    Status write(const std::uint8_t* d, std::size_t n) override {
+      if (fail_next_ || data_.size() + n > budget_) {
+        fail_next_ = false;
+        if (!failed_once_) {
+          failed_once_ = true;
+          return Status::error("No space left on device");
+        }
+      }
+      data_.insert(data_.end(), d, d + n);
+      return {};
+    }
+    Status flush() override { return {}; }
+    std::vector<std::uint8_t> data_;
+    std::size_t budget_;
+    bool fail_next_ = false, failed_once_ = false;
+  } sink(4000);
+  Writer w(sink, options(Compression::kNone, 512));
+  const auto c = w.add_channel(Channel{0, 0, "t", "cdr", {}});
+  Status last;
+  int written = 0;
+  for (int i = 0; i < 1000 && last.ok(); ++i) {
+    last = w.write(c, 0, static_cast<std::uint64_t>(i), 0, reinterpret_cast<const std::uint8_t*>("0123456789"), 10);
+    if (last.ok()) ++written;
+  }
+  ASSERT_FALSE(last.ok());
+  EXPECT_NE(last.message.find("No space"), std::string::npos);
+  const Status closed = w.close();
+  EXPECT_FALSE(closed.ok());  // reports the write error
+  auto f = read(sink.data_);
+  ASSERT_TRUE(f.ok()) << f.error();
+  EXPECT_TRUE(f->has_summary);
+  EXPECT_GT(f->messages.size(), 0u);
+  EXPECT_LE(f->messages.size(), static_cast<std::size_t>(written));
+}
+
+}  // namespace
+}  // namespace pomnet::mcap
