@@ -1,0 +1,200 @@
+// bench_fusion: how many rooms one fusion server sustains at 25 frames/s, and
+// the capture-to-publish latency, over real DDS between two participants of
+// this process (loopback profile).
+//
+// Each room is the paper room (four cameras) with the POM view size given;
+// a publisher thread sends, every 40 ms and for every room, one silhouette per
+// camera (three people walking, 1 % pixel noise, RLE), stamped with the host
+// clock. A FusionServer (the same class pomnet-fusion-server runs) solves the
+// rooms, each on its own thread; a reader takes the Detections.
+//
+//   bench_fusion [--rooms N] [--view WxH] [--seconds S] [--missing-camera]
+//                [--profile FILE] [--domain N]
+// A room is "sustained" when it published >= 95 % of the frame sets sent
+// with no set skipped for being behind.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "Detections.h"
+#include "Silhouette.h"
+#include "pomnet/clock.hpp"
+#include "pomnet/config/room.hpp"
+#include "pomnet/dds/endpoint.hpp"
+#include "pomnet/dds/participant.hpp"
+#include "pomnet/dds/partition.hpp"
+#include "pomnet/fusion/server.hpp"
+#include "pomnet/geometry.hpp"
+#include "pomnet/rle.hpp"
+
+namespace pomnet {
+namespace {
+
+struct Args {
+  int rooms = 1;
+  int view_w = 320, view_h = 240;
+  double seconds = 10;
+  bool missing_camera = false;
+  std::string profile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
+  int domain = 88;
+};
+
+// Frames of three people walking, per camera, RLE coded: [camera][frame].
+std::vector<std::vector<std::vector<std::uint8_t>>> make_frames(const config::Room& room, int count) {
+  std::mt19937 rng(7);
+  std::vector<std::vector<std::vector<std::uint8_t>>> out(room.cameras_size());
+  for (int c = 0; c < room.cameras_size(); ++c) {
+    const auto cam = geometry::CameraModel::from_config(room.cameras(c));
+    const int w = cam->view_width(), h = cam->view_height();
+    for (int f = 0; f < count; ++f) {
+      std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+      const double t = f * 0.04;
+      const Eigen::Vector2d people[] = {{1.5 + 0.5 * std::sin(t), 1.5}, {3.5, 3.0 + 0.8 * std::cos(t)},
+                                        {5.5 - 0.4 * t / 4, 5.0}};
+      for (const auto& p : people) {
+        const PomRect r = geometry::person_rectangle(*cam, p);
+        for (int y = r.ymin; r.visible() && y <= r.ymax; ++y)
+          for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
+      }
+      std::uniform_int_distribution<std::size_t> pixel(0, mask.size() - 1);
+      for (std::size_t n = 0; n < mask.size() / 100; ++n) mask[pixel(rng)] ^= 1;
+      out[c].push_back(rle::encode_mask(mask.data(), w, h, w));
+    }
+  }
+  return out;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+}  // namespace
+
+int bench_main(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (arg == "--rooms") a.rooms = std::atoi(next().c_str());
+    else if (arg == "--view") std::sscanf(next().c_str(), "%dx%d", &a.view_w, &a.view_h);
+    else if (arg == "--seconds") a.seconds = std::atof(next().c_str());
+    else if (arg == "--missing-camera") a.missing_camera = true;
+    else if (arg == "--profile") a.profile = next();
+    else if (arg == "--domain") a.domain = std::atoi(next().c_str());
+    else {
+      std::fprintf(stderr, "usage: bench_fusion [--rooms N] [--view WxH] [--seconds S] [--missing-camera] [--profile F] [--domain N]\n");
+      return 2;
+    }
+  }
+  auto base = config::load_room(POMNET_SOURCE_DIR "/deploy/rooms/paper-room.textproto");
+  if (!base) {
+    std::fprintf(stderr, "%s\n", base.error().c_str());
+    return 1;
+  }
+  std::vector<config::Room> rooms;
+  for (int r = 0; r < a.rooms; ++r) {
+    config::Room room = *base;
+    room.set_id("bench-" + std::to_string(r));
+    for (auto& c : *room.mutable_cameras()) {
+      c.set_view_width(static_cast<std::uint32_t>(a.view_w));
+      c.set_view_height(static_cast<std::uint32_t>(a.view_h));
+    }
+    auto valid = config::validate_room(room, "bench room");
+    if (!valid) {
+      std::fprintf(stderr, "%s\n", valid.error().c_str());
+      return 1;
+    }
+    rooms.push_back(*valid);
+  }
+  const auto frames = make_frames(rooms[0], 100);
+  const int cameras = rooms[0].cameras_size() - (a.missing_camera ? 1 : 0);
+
+  dds::Participant server_side({.domain_id = a.domain, .profile_file = a.profile, .profile_name = {}, .name = "bench-server"});
+  dds::Participant edge_side({.domain_id = a.domain, .profile_file = a.profile, .profile_name = {}, .name = "bench-edges"});
+  fusion::FusionServer server(server_side, rooms);
+  server.start();
+
+  std::mutex mutex;
+  std::map<std::string, std::vector<double>> latency_ms;
+  dds::Reader<pomnet::Detections> reader(edge_side, {.partitions = dds::partitions_for_rooms({"*"}), .qos = {}},
+                                         [&](const pomnet::Detections& d) {
+                                           std::lock_guard lock(mutex);
+                                           latency_ms[d.room()].push_back(static_cast<double>(d.latency_ns()) / 1e6);
+                                         });
+  std::vector<std::unique_ptr<dds::Writer<pomnet::Silhouette>>> writers;
+  for (const auto& room : rooms)
+    writers.push_back(std::make_unique<dds::Writer<pomnet::Silhouette>>(
+        edge_side, dds::WriterOptions{.partitions = {dds::partition_for_room(room.id())}, .qos = {}}));
+  for (auto& w : writers) w->wait_for_matched(1, std::chrono::seconds(10));
+  reader.wait_for_matched(a.rooms, std::chrono::seconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+
+  std::printf("bench_fusion: %d room(s) x %d cameras%s, %dx%d views, %.0f s at 25 frames/s, hardware threads %u\n",
+              a.rooms, cameras, a.missing_camera ? " (one of four missing)" : "", a.view_w, a.view_h, a.seconds,
+              std::thread::hardware_concurrency());
+  auto& clock = SystemClock::instance();
+  const TimeNs start = clock.now_ns();
+  const int sets = static_cast<int>(a.seconds * 25);
+  pomnet::Silhouette s;
+  s.schema_version(1);
+  s.width(static_cast<std::uint16_t>(a.view_w));
+  s.height(static_cast<std::uint16_t>(a.view_h));
+  for (int f = 0; f < sets; ++f) {
+    clock.sleep_until(start + f * 40 * kNsPerMs);
+    for (int r = 0; r < a.rooms; ++r) {
+      s.room(rooms[static_cast<std::size_t>(r)].id());
+      for (int c = 0; c < cameras; ++c) {
+        s.camera(rooms[0].cameras(c).id());
+        s.frame_number(static_cast<std::uint64_t>(f));
+        s.capture_time_ns(clock.now_ns());
+        s.mask(frames[static_cast<std::size_t>(c)][static_cast<std::size_t>(f % 100)]);
+        writers[static_cast<std::size_t>(r)]->write(s);
+      }
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  server.stop();
+
+  int sustained = 0;
+  std::vector<double> all;
+  std::printf("%-9s %8s %8s %8s %10s %10s\n", "room", "sent", "solved", "skipped", "p50 [ms]", "p99 [ms]");
+  for (std::size_t r = 0; r < rooms.size(); ++r) {
+    const auto& status = server.room_status(r);
+    const auto solved = status.counter_value("sets_published");
+    const auto skipped = status.counter_value("sets_skipped_behind");
+    std::vector<double> lat;
+    {
+      std::lock_guard lock(mutex);
+      lat = latency_ms[rooms[r].id()];
+    }
+    all.insert(all.end(), lat.begin(), lat.end());
+    const bool ok = solved >= static_cast<std::uint64_t>(sets * 95 / 100) && skipped == 0;
+    sustained += ok ? 1 : 0;
+    std::printf("%-9s %8d %8llu %8llu %10.1f %10.1f %s\n", rooms[r].id().c_str(), sets,
+                static_cast<unsigned long long>(solved), static_cast<unsigned long long>(skipped),
+                percentile(lat, 0.5), percentile(lat, 0.99), ok ? "sustained" : "falls behind");
+  }
+  std::printf("all rooms: latency p50 %.1f ms, p99 %.1f ms; %d of %d rooms sustained 25 frames/s\n",
+              percentile(all, 0.5), percentile(all, 0.99), sustained, a.rooms);
+  if (!a.missing_camera)
+    std::printf("target p99 < 60 ms with every camera: %s\n", percentile(all, 0.99) < 60 ? "MET" : "MISSED");
+  else
+    std::printf("target p99 < deadline (100 ms) + solve time with one camera missing: p99 %.1f ms\n",
+                percentile(all, 0.99));
+  return 0;
+}
+
+}  // namespace pomnet
+
+int main(int argc, char** argv) { return pomnet::bench_main(argc, argv); }
