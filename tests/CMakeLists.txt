@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+include(PomnetFuzz)
 
 # pomnet_test(NAME name SOURCES ... DEPS ...): one gtest executable, each test
 # registered with ctest. Tests find the shared reference data through
