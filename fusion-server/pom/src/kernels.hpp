@@ -1,24 +1,36 @@
 #pragma once
-// Inner loops of the fast solver: a portable scalar version and an AVX2/FMA
+// Inner loops of the fast solver: a portable scalar version and an AVX-512
 // version (kernels_avx2.cpp, compiled with a target attribute and chosen at
-// run time), same signatures.
-
-#include <cstdint>
+// run time), same signatures, both double precision throughout.
+//
+// The sweep keeps, per column x, the running sum col[x] of log a_k over the
+// rectangles covering (x, y) as the row y goes down, as a difference array d
+// (each rectangle adds its log at d[xmin] and takes it out at d[xmax + 1] when
+// it opens and when it closes); n[x] = exp(col[x]) is N on the rows since the
+// column last changed. The column prefix P_y[x] = sum over rows < y of N(x, .)
+// is base[x] + n[x] * y, and that of N * B is basenb[x] + n[x] * CB_y[x] with
+// CB_y the column prefix of the view, so nothing is done on rows or columns
+// where no rectangle opens or closes.
 
 namespace pomnet::pom::detail {
 
 struct Kernels {
-  // For x in [x0, x1): n = exp(col[x]); pn[x] += n; pnb[x] += n * b[x].
-  // x0 and x1 are multiples of 8 for the vector version.
-  void (*row_span)(const double* col, const float* b, double* pn, double* pnb, int x0, int x1);
-  // col[x] += v for x in [x0, x1].
-  void (*add)(double* col, int x0, int x1, double v);
-  // (sum of pn[x0..x1], sum of pnb[x0..x1]) into s[0], s[1].
-  void (*sum2)(const double* pn, const double* pnb, int x0, int x1, double* s);
+  // For x in [x0, x1): p = base[x] + n[x] * y, q = basenb[x] + n[x] * cb[x - x0];
+  // ip[x0] = iq[x0] = 0 and ip[x + 1] = ip[x] + p, iq[x + 1] = iq[x] + q.
+  void (*read_prefix)(const double* base, const double* basenb, const double* n, const double* cb, double y,
+                      int x0, int x1, double* ip, double* iq);
+  // For x in [x0, x1): col[x] = carry + sum of d[x0..x]; m = exp(col[x]);
+  // base[x] += (n[x] - m) * y; basenb[x] += (n[x] - m) * cb[x - x0]; n[x] = m.
+  void (*update_columns)(const double* d, double carry, double* col, double* n, double* base, double* basenb,
+                         const double* cb, double y, int x0, int x1);
+  // out[k] = max(log(a[k]), floor) for k in [0, count).
+  void (*log_floor)(const double* a, double* out, int count, double floor);
+  // v[k] = exp(v[k]) for k in [0, count).
+  void (*exp_in_place)(double* v, int count);
 };
 
 const Kernels& scalar_kernels();
-// nullptr when the CPU lacks AVX2 or FMA (or the compiler cannot target them).
-const Kernels* avx2_kernels();
+// nullptr when the CPU lacks AVX-512F (or the compiler cannot target it).
+const Kernels* simd_kernels();
 
 }  // namespace pomnet::pom::detail

@@ -1,100 +1,165 @@
-// AVX2/FMA kernels of the fast solver. Only functions carrying the target
-// attribute use AVX2 instructions, so the library stays runnable on any x86-64
-// (and builds elsewhere); avx2_kernels() checks the CPU at run time.
+// AVX-512 kernels of the fast solver (the file keeps its historical name).
+// Only functions carrying the target attribute use AVX-512 instructions, so
+// the library stays runnable on any x86-64 (and builds elsewhere);
+// simd_kernels() checks the CPU at run time. Double precision throughout:
+// exp and log are polynomials accurate to a few units in the last place.
 #include "kernels.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// GCC 12 reports its own AVX-512 intrinsics (which pass _mm512_undefined_pd()
+// as the unused source operand) as "may be used uninitialized" once inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
-#define POMNET_HAVE_AVX2_KERNELS 1
+#define POMNET_HAVE_SIMD_KERNELS 1
 #endif
 
 namespace pomnet::pom::detail {
 
-#ifdef POMNET_HAVE_AVX2_KERNELS
+#ifdef POMNET_HAVE_SIMD_KERNELS
 namespace {
 
-#define POMNET_AVX2 __attribute__((target("avx2,fma")))
+#define POMNET_AVX512 __attribute__((target("avx512f,avx512dq")))
 
-// Single-precision exp of 8 lanes: 2^n * p(r), n = round(x / ln 2),
-// r = x - n ln 2 (two-part ln 2), p a degree-6 polynomial; relative error
-// about 2e-7 over [-87, 88]. Below -87 it returns ~1e-38 instead of 0 (the
-// sums it feeds never notice).
-POMNET_AVX2 inline __m256 exp8(__m256 x) {
-  x = _mm256_max_ps(x, _mm256_set1_ps(-87.0f));
-  x = _mm256_min_ps(x, _mm256_set1_ps(88.0f));
-  const __m256 n = _mm256_round_ps(_mm256_mul_ps(x, _mm256_set1_ps(1.44269504088896341f)),
-                                   _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  __m256 r = _mm256_fnmadd_ps(n, _mm256_set1_ps(0.693359375f), x);
-  r = _mm256_fnmadd_ps(n, _mm256_set1_ps(-2.12194440e-4f), r);
-  __m256 p = _mm256_set1_ps(1.9875691500e-4f);
-  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(1.3981999507e-3f));
-  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(8.3334519073e-3f));
-  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(4.1665795894e-2f));
-  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(1.6666665459e-1f));
-  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(5.0000001201e-1f));
-  p = _mm256_fmadd_ps(p, _mm256_mul_ps(r, r), _mm256_add_ps(r, _mm256_set1_ps(1.0f)));
-  const __m256i e = _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23);
-  return _mm256_mul_ps(p, _mm256_castsi256_ps(e));
+POMNET_AVX512 inline __mmask8 lanes(int remaining) {
+  return remaining >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << remaining) - 1u);
 }
 
-POMNET_AVX2 void row_span_avx2(const double* col, const float* b, double* pn, double* pnb, int x0,
-                               int x1) {
+// Inclusive prefix sum of the 8 lanes.
+POMNET_AVX512 inline __m512d scan8(__m512d v) {
+  const __m512i zero = _mm512_setzero_si512();
+  v = _mm512_add_pd(v, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(v), zero, 7)));
+  v = _mm512_add_pd(v, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(v), zero, 6)));
+  v = _mm512_add_pd(v, _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(v), zero, 4)));
+  return v;
+}
+
+POMNET_AVX512 inline __m512d last_lane(__m512d v) { return _mm512_permutexvar_pd(_mm512_set1_epi64(7), v); }
+
+// exp of 8 lanes: 2^n * p(r), n = round(x / ln 2), r = x - n ln 2 (two-part
+// ln 2, |r| <= 0.347), p the Taylor polynomial of degree 12 (truncation
+// ~2e-16 relative). Below -700 it returns 0 (as std::exp nearly does: the
+// sums never notice, and no denormals reach them); above 709 it saturates.
+POMNET_AVX512 inline __m512d exp8(__m512d x) {
+  const __mmask8 keep = _mm512_cmp_pd_mask(x, _mm512_set1_pd(-700.0), _CMP_GE_OQ);
+  x = _mm512_max_pd(x, _mm512_set1_pd(-700.0));
+  x = _mm512_min_pd(x, _mm512_set1_pd(709.0));
+  const __m512d n = _mm512_roundscale_pd(_mm512_mul_pd(x, _mm512_set1_pd(1.4426950408889634074)),
+                                         _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  __m512d r = _mm512_fnmadd_pd(n, _mm512_set1_pd(6.93147180369123816490e-01), x);
+  r = _mm512_fnmadd_pd(n, _mm512_set1_pd(1.90821492927058770002e-10), r);
+  __m512d p = _mm512_set1_pd(1.0 / 479001600.0);
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 39916800.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 3628800.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 362880.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 40320.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 5040.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 720.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 120.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 24.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0 / 6.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(0.5));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0));
+  p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(1.0));
+  return _mm512_maskz_mov_pd(keep, _mm512_scalef_pd(p, n));
+}
+
+// log of 8 positive lanes: a = m 2^e with m in [sqrt(1/2), sqrt(2)),
+// log m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.172, series to s^19.
+POMNET_AVX512 inline __m512d log8(__m512d a) {
+  __m512d m = _mm512_getmant_pd(a, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_zero);
+  __m512d e = _mm512_getexp_pd(a);
+  const __mmask8 big = _mm512_cmp_pd_mask(m, _mm512_set1_pd(1.4142135623730951), _CMP_GT_OQ);
+  m = _mm512_mask_mul_pd(m, big, m, _mm512_set1_pd(0.5));
+  e = _mm512_mask_add_pd(e, big, e, _mm512_set1_pd(1.0));
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d s = _mm512_div_pd(_mm512_sub_pd(m, one), _mm512_add_pd(m, one));
+  const __m512d z = _mm512_mul_pd(s, s);
+  __m512d p = _mm512_set1_pd(1.0 / 19);
+  p = _mm512_fmadd_pd(p, z, _mm512_set1_pd(1.0 / 17));
+  p = _mm512_fmadd_pd(p, z, _mm512_set1_pd(1.0 / 15));
+  p = _mm512_fmadd_pd(p, z, _mm512_set1_pd(1.0 / 13));
+  p = _mm512_fmadd_pd(p, z, _mm512_set1_pd(1.0 / 11));
+  p = _mm512_fmadd_pd(p, z, _mm512_set1_pd(1.0 / 9));
+  p = _mm512_fmadd_pd(p, z, _mm512_set1_pd(1.0 / 7));
+  p = _mm512_fmadd_pd(p, z, _mm512_set1_pd(1.0 / 5));
+  p = _mm512_fmadd_pd(p, z, _mm512_set1_pd(1.0 / 3));
+  // 2 s (1 + z p) = 2 s + 2 s z p
+  const __m512d two_s = _mm512_add_pd(s, s);
+  const __m512d lm = _mm512_fmadd_pd(_mm512_mul_pd(two_s, z), p, two_s);
+  const __m512d lo = _mm512_fmadd_pd(e, _mm512_set1_pd(1.90821492927058770002e-10), lm);
+  return _mm512_fmadd_pd(e, _mm512_set1_pd(6.93147180369123816490e-01), lo);
+}
+
+POMNET_AVX512 void read_prefix_avx512(const double* base, const double* basenb, const double* n,
+                                      const double* cb, double y, int x0, int x1, double* ip, double* iq) {
+  ip[x0] = 0;
+  iq[x0] = 0;
+  const __m512d yv = _mm512_set1_pd(y);
+  __m512d cp = _mm512_setzero_pd();
+  __m512d cq = _mm512_setzero_pd();
   for (int x = x0; x < x1; x += 8) {
-    const __m128 lo = _mm256_cvtpd_ps(_mm256_loadu_pd(col + x));
-    const __m128 hi = _mm256_cvtpd_ps(_mm256_loadu_pd(col + x + 4));
-    const __m256 n = exp8(_mm256_set_m128(hi, lo));
-    const __m256 nb = _mm256_mul_ps(n, _mm256_loadu_ps(b + x));
-    const __m256d n_lo = _mm256_cvtps_pd(_mm256_castps256_ps128(n));
-    const __m256d n_hi = _mm256_cvtps_pd(_mm256_extractf128_ps(n, 1));
-    const __m256d nb_lo = _mm256_cvtps_pd(_mm256_castps256_ps128(nb));
-    const __m256d nb_hi = _mm256_cvtps_pd(_mm256_extractf128_ps(nb, 1));
-    _mm256_storeu_pd(pn + x, _mm256_add_pd(_mm256_loadu_pd(pn + x), n_lo));
-    _mm256_storeu_pd(pn + x + 4, _mm256_add_pd(_mm256_loadu_pd(pn + x + 4), n_hi));
-    _mm256_storeu_pd(pnb + x, _mm256_add_pd(_mm256_loadu_pd(pnb + x), nb_lo));
-    _mm256_storeu_pd(pnb + x + 4, _mm256_add_pd(_mm256_loadu_pd(pnb + x + 4), nb_hi));
+    const __mmask8 m = lanes(x1 - x);
+    const __m512d nv = _mm512_maskz_loadu_pd(m, n + x);
+    const __m512d p = _mm512_fmadd_pd(nv, yv, _mm512_maskz_loadu_pd(m, base + x));
+    const __m512d q = _mm512_fmadd_pd(nv, _mm512_maskz_loadu_pd(m, cb + (x - x0)), _mm512_maskz_loadu_pd(m, basenb + x));
+    const __m512d sp = _mm512_add_pd(scan8(p), cp);
+    const __m512d sq = _mm512_add_pd(scan8(q), cq);
+    _mm512_mask_storeu_pd(ip + x + 1, m, sp);
+    _mm512_mask_storeu_pd(iq + x + 1, m, sq);
+    cp = last_lane(sp);
+    cq = last_lane(sq);
   }
 }
 
-POMNET_AVX2 void add_avx2(double* col, int x0, int x1, double v) {
-  const __m256d vv = _mm256_set1_pd(v);
-  int x = x0;
-  for (; x + 3 <= x1; x += 4) _mm256_storeu_pd(col + x, _mm256_add_pd(_mm256_loadu_pd(col + x), vv));
-  for (; x <= x1; ++x) col[x] += v;
+POMNET_AVX512 void update_columns_avx512(const double* d, double carry, double* col, double* n, double* base,
+                                         double* basenb, const double* cb, double y, int x0, int x1) {
+  const __m512d yv = _mm512_set1_pd(y);
+  __m512d c = _mm512_set1_pd(carry);
+  for (int x = x0; x < x1; x += 8) {
+    const __mmask8 m = lanes(x1 - x);
+    const __m512d v = _mm512_add_pd(scan8(_mm512_maskz_loadu_pd(m, d + x)), c);
+    _mm512_mask_storeu_pd(col + x, m, v);
+    c = last_lane(v);
+    const __m512d e = exp8(v);
+    const __m512d dn = _mm512_sub_pd(_mm512_maskz_loadu_pd(m, n + x), e);
+    _mm512_mask_storeu_pd(base + x, m, _mm512_fmadd_pd(dn, yv, _mm512_maskz_loadu_pd(m, base + x)));
+    _mm512_mask_storeu_pd(basenb + x, m,
+                          _mm512_fmadd_pd(dn, _mm512_maskz_loadu_pd(m, cb + (x - x0)), _mm512_maskz_loadu_pd(m, basenb + x)));
+    _mm512_mask_storeu_pd(n + x, m, e);
+  }
 }
 
-POMNET_AVX2 void sum2_avx2(const double* pn, const double* pnb, int x0, int x1, double* s) {
-  __m256d a = _mm256_setzero_pd();
-  __m256d c = _mm256_setzero_pd();
-  int x = x0;
-  for (; x + 3 <= x1; x += 4) {
-    a = _mm256_add_pd(a, _mm256_loadu_pd(pn + x));
-    c = _mm256_add_pd(c, _mm256_loadu_pd(pnb + x));
+POMNET_AVX512 void log_floor_avx512(const double* a, double* out, int count, double floor) {
+  const __m512d f = _mm512_set1_pd(floor);
+  for (int k = 0; k < count; k += 8) {
+    const __mmask8 m = lanes(count - k);
+    const __m512d v = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), m, a + k);
+    _mm512_mask_storeu_pd(out + k, m, _mm512_max_pd(log8(v), f));
   }
-  alignas(32) double ta[4];
-  alignas(32) double tc[4];
-  _mm256_store_pd(ta, a);
-  _mm256_store_pd(tc, c);
-  double sa = (ta[0] + ta[1]) + (ta[2] + ta[3]);
-  double sc = (tc[0] + tc[1]) + (tc[2] + tc[3]);
-  for (; x <= x1; ++x) {
-    sa += pn[x];
-    sc += pnb[x];
+}
+
+POMNET_AVX512 void exp_in_place_avx512(double* v, int count) {
+  for (int k = 0; k < count; k += 8) {
+    const __mmask8 m = lanes(count - k);
+    _mm512_mask_storeu_pd(v + k, m, exp8(_mm512_maskz_loadu_pd(m, v + k)));
   }
-  s[0] = sa;
-  s[1] = sc;
 }
 
 }  // namespace
 
-const Kernels* avx2_kernels() {
-  static const Kernels kernels{&row_span_avx2, &add_avx2, &sum2_avx2};
-  static const bool supported = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+const Kernels* simd_kernels() {
+  static const Kernels kernels{&read_prefix_avx512, &update_columns_avx512, &log_floor_avx512,
+                               &exp_in_place_avx512};
+  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
   return supported ? &kernels : nullptr;
 }
 
+#pragma GCC diagnostic pop
+
 #else
 
-const Kernels* avx2_kernels() { return nullptr; }
+const Kernels* simd_kernels() { return nullptr; }
 
 #endif
 

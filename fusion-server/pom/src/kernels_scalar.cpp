@@ -1,4 +1,5 @@
-// Portable kernels of the fast solver: double-precision std::exp.
+// Portable kernels of the fast solver: double-precision std::exp and std::log.
+#include <algorithm>
 #include <cmath>
 
 #include "kernels.hpp"
@@ -6,32 +7,45 @@
 namespace pomnet::pom::detail {
 namespace {
 
-void row_span_scalar(const double* col, const float* b, double* pn, double* pnb, int x0, int x1) {
+void read_prefix_scalar(const double* base, const double* basenb, const double* n, const double* cb, double y,
+                        int x0, int x1, double* ip, double* iq) {
+  double sp = 0, sq = 0;
+  ip[x0] = 0;
+  iq[x0] = 0;
   for (int x = x0; x < x1; ++x) {
-    const double n = std::exp(col[x]);
-    pn[x] += n;
-    pnb[x] += n * b[x];
+    sp += base[x] + n[x] * y;
+    sq += basenb[x] + n[x] * cb[x - x0];
+    ip[x + 1] = sp;
+    iq[x + 1] = sq;
   }
 }
 
-void add_scalar(double* col, int x0, int x1, double v) {
-  for (int x = x0; x <= x1; ++x) col[x] += v;
+void update_columns_scalar(const double* d, double carry, double* col, double* n, double* base, double* basenb,
+                           const double* cb, double y, int x0, int x1) {
+  for (int x = x0; x < x1; ++x) {
+    carry += d[x];
+    col[x] = carry;
+    const double m = std::exp(carry);
+    const double dn = n[x] - m;
+    base[x] += dn * y;
+    basenb[x] += dn * cb[x - x0];
+    n[x] = m;
+  }
 }
 
-void sum2_scalar(const double* pn, const double* pnb, int x0, int x1, double* s) {
-  double a = 0, c = 0;
-  for (int x = x0; x <= x1; ++x) {
-    a += pn[x];
-    c += pnb[x];
-  }
-  s[0] = a;
-  s[1] = c;
+void log_floor_scalar(const double* a, double* out, int count, double floor) {
+  for (int k = 0; k < count; ++k) out[k] = std::max(std::log(a[k]), floor);
+}
+
+void exp_in_place_scalar(double* v, int count) {
+  for (int k = 0; k < count; ++k) v[k] = std::exp(v[k]);
 }
 
 }  // namespace
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&row_span_scalar, &add_scalar, &sum2_scalar};
+  static const Kernels kernels{&read_prefix_scalar, &update_columns_scalar, &log_floor_scalar,
+                               &exp_in_place_scalar};
   return kernels;
 }
 

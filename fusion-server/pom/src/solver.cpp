@@ -205,103 +205,114 @@ class NaiveSolver final : public Solver {
 };
 
 // --------------------------------------------------------------------------
-// fast: one row sweep per camera-iteration (see solver.hpp).
+// fast: one sweep per camera-iteration over the rows where rectangles open or
+// close, touching only the columns of those rectangles (see kernels.hpp).
+//
+// At such a row y, for the union of the event rectangles' columns (runs of
+// adjacent columns, computed once from the geometry):
+//   1. the column prefixes P_y (of N) and Q_y (of N * B) are formed and summed
+//      along x, so each rectangle reads its I and J in O(1): a closing one
+//      adds P_y and Q_y over its columns, an opening one subtracts them;
+//   2. the rectangles' logs enter (opening) or leave (closing) the difference
+//      array, and col, n and the prefix bases are brought up to date.
+// After the last row, S and sum N * B are the column prefixes at y = H.
+// Cost per camera-iteration: O(sum over event rows of the union width +
+// rectangles + W), no per-pixel work and nothing allocated.
 class FastSolver final : public Solver {
  public:
   FastSolver(Geometry g, Params p, SolverOptions o) : Solver(std::move(g), p, o) {
-    const detail::Kernels* simd = options_.allow_simd ? detail::avx2_kernels() : nullptr;
+    const detail::Kernels* simd = options_.allow_simd ? detail::simd_kernels() : nullptr;
     kernels_ = simd ? simd : &detail::scalar_kernels();
     simd_ = simd != nullptr;
     const int w = geometry_.view_width;
     const int h = geometry_.view_height;
-    // Vector spans are whole groups of 8 pixels; rows are padded to match.
-    stride_ = simd_ ? (w + 7) / 8 * 8 : w;
-    log_a_.resize(static_cast<std::size_t>(geometry_.nb_cells));
-    active_.resize(static_cast<std::size_t>(geometry_.nb_cells));
+    const auto g_cells = static_cast<std::size_t>(geometry_.nb_cells);
+    log_a_.resize(g_cells);
+    active_.resize(g_cells);
     cams_.resize(static_cast<std::size_t>(geometry_.nb_cameras()));
+    // Columns are padded so vector kernels may read a little past W + 1.
+    const auto cols = static_cast<std::size_t>(w) + 16;
+    std::vector<std::vector<Event>> by_row(static_cast<std::size_t>(h) + 1);
     std::vector<int> cover(static_cast<std::size_t>(w) + 1);
-    std::vector<int> count(static_cast<std::size_t>(w));
     for (int c = 0; c < geometry_.nb_cameras(); ++c) {
       Camera& cam = cams_[static_cast<std::size_t>(c)];
       const auto& rects = geometry_.rectangles[static_cast<std::size_t>(c)];
+      for (auto& v : by_row) v.clear();
       for (int k = 0; k < geometry_.nb_cells; ++k) {
-        if (rects[static_cast<std::size_t>(k)].visible()) {
-          cam.cells.push_back(k);
-          cam.rects.push_back(rects[static_cast<std::size_t>(k)]);
-        }
+        const PomRect& r = rects[static_cast<std::size_t>(k)];
+        if (!r.visible()) continue;
+        const int j = static_cast<int>(cam.cells.size());
+        cam.cells.push_back(k);
+        by_row[static_cast<std::size_t>(r.ymin)].push_back(Event{j, k, r.xmin, r.xmax + 1, -1});
+        by_row[static_cast<std::size_t>(r.ymax) + 1].push_back(Event{j, k, r.xmin, r.xmax + 1, +1});
       }
-      const int n = static_cast<int>(cam.cells.size());
-      // Rectangles starting at row y (ymin == y) and ending there (ymax + 1 == y).
-      auto bucket = [&](std::vector<int>& off, std::vector<int>& idx, auto row_of) {
-        off.assign(static_cast<std::size_t>(h) + 2, 0);
-        for (int i = 0; i < n; ++i) ++off[static_cast<std::size_t>(row_of(cam.rects[static_cast<std::size_t>(i)])) + 1];
-        for (int y = 0; y <= h; ++y) off[static_cast<std::size_t>(y) + 1] += off[static_cast<std::size_t>(y)];
-        idx.resize(static_cast<std::size_t>(n));
-        std::vector<int> fill(off.begin(), off.end() - 1);
-        for (int i = 0; i < n; ++i) {
-          idx[static_cast<std::size_t>(fill[static_cast<std::size_t>(row_of(cam.rects[static_cast<std::size_t>(i)]))]++)] = i;
+      int cb_size = 0;
+      for (int y = 0; y <= h; ++y) {
+        const auto& ev = by_row[static_cast<std::size_t>(y)];
+        if (ev.empty()) continue;
+        Row row;
+        row.y = y;
+        row.ev0 = static_cast<int>(cam.events.size());
+        cam.events.insert(cam.events.end(), ev.begin(), ev.end());
+        row.ev1 = static_cast<int>(cam.events.size());
+        // The union of the event rectangles' columns, as maximal runs.
+        std::fill(cover.begin(), cover.end(), 0);
+        for (const Event& e : ev) {
+          ++cover[static_cast<std::size_t>(e.x0)];
+          --cover[static_cast<std::size_t>(e.x1)];
         }
-      };
-      bucket(cam.start_off, cam.start_idx, [](const PomRect& r) { return r.ymin; });
-      bucket(cam.end_off, cam.end_idx, [](const PomRect& r) { return r.ymax + 1; });
-      // Covered spans per row (rounded out to groups of 8 for the vector kernel).
-      const int group = simd_ ? 8 : 1;
-      std::fill(count.begin(), count.end(), 0);
-      cam.span_off.assign(static_cast<std::size_t>(h) + 1, 0);
-      long processed = 0;
-      for (int y = 0; y < h; ++y) {
-        for (int i = cam.start_off[static_cast<std::size_t>(y)]; i < cam.start_off[static_cast<std::size_t>(y) + 1]; ++i) {
-          const PomRect& r = cam.rects[static_cast<std::size_t>(cam.start_idx[static_cast<std::size_t>(i)])];
-          for (int x = r.xmin; x <= r.xmax; ++x) ++count[static_cast<std::size_t>(x)];
+        row.run0 = static_cast<int>(cam.runs.size());
+        int depth = 0;
+        for (int x = 0; x < w; ++x) {
+          const int before = depth;
+          depth += cover[static_cast<std::size_t>(x)];
+          if (before == 0 && depth > 0) cam.runs.push_back(Run{x, w, 0});
+          if (before > 0 && depth == 0) cam.runs.back().x1 = x;
         }
-        for (int i = cam.end_off[static_cast<std::size_t>(y)]; i < cam.end_off[static_cast<std::size_t>(y) + 1]; ++i) {
-          const PomRect& r = cam.rects[static_cast<std::size_t>(cam.end_idx[static_cast<std::size_t>(i)])];
-          for (int x = r.xmin; x <= r.xmax; ++x) --count[static_cast<std::size_t>(x)];
+        row.run1 = static_cast<int>(cam.runs.size());
+        for (int i = row.run0; i < row.run1; ++i) {
+          Run& run = cam.runs[static_cast<std::size_t>(i)];
+          run.cb = cb_size;
+          cb_size += run.x1 - run.x0;
         }
-        int x = 0;
-        while (x < w) {
-          if (count[static_cast<std::size_t>(x)] == 0) {
-            ++x;
-            continue;
-          }
-          int x0 = x / group * group;
-          while (x < w && count[static_cast<std::size_t>(x)] > 0) ++x;
-          int x1 = (x + group - 1) / group * group;
-          if (!cam.spans.empty() && cam.span_off[static_cast<std::size_t>(y)] < static_cast<int>(cam.spans.size()) &&
-              cam.spans.back().second >= x0) {
-            x0 = cam.spans.back().first;  // merge with the previous span of this row
-            processed -= std::min(cam.spans.back().second, w) - cam.spans.back().first;
-            cam.spans.pop_back();
-          }
-          cam.spans.emplace_back(x0, x1);
-          processed += std::min(x1, w) - x0;
-          x = std::max(x, x1);
-        }
-        cam.span_off[static_cast<std::size_t>(y) + 1] = static_cast<int>(cam.spans.size());
+        cam.rows.push_back(row);
       }
-      cam.uncovered = static_cast<double>(static_cast<long>(w) * h - processed);
-      cam.view.assign(static_cast<std::size_t>(stride_) * h, 0.0f);
-      cam.col.assign(static_cast<std::size_t>(stride_), 0.0);
-      cam.pn.assign(static_cast<std::size_t>(stride_), 0.0);
-      cam.pnb.assign(static_cast<std::size_t>(stride_), 0.0);
-      cam.sum_n.assign(static_cast<std::size_t>(n), 0.0);
-      cam.sum_nb.assign(static_cast<std::size_t>(n), 0.0);
+      cam.cb.assign(static_cast<std::size_t>(cb_size) + 16, 0.0);
+      cam.cb_last.assign(cols, 0.0);
+      cam.colsum.assign(cols, 0.0);
+      for (auto* v : {&cam.d, &cam.col, &cam.n, &cam.base, &cam.basenb, &cam.ip, &cam.iq}) v->assign(cols, 0.0);
+      cam.sum_n.assign(cam.cells.size(), 0.0);
+      cam.sum_nb.assign(cam.cells.size(), 0.0);
     }
   }
 
  private:
+  struct Event {
+    int j;       // index among the camera's visible cells
+    int k;       // cell
+    int x0, x1;  // columns [xmin, xmax + 1)
+    int sign;    // -1 opening (ymin == y), +1 closing (ymax + 1 == y)
+  };
+  struct Run {
+    int x0, x1;  // columns [x0, x1)
+    int cb;      // offset of its view prefixes in Camera::cb
+  };
+  struct Row {
+    int y = 0;
+    int ev0 = 0, ev1 = 0;    // events
+    int run0 = 0, run1 = 0;  // runs
+  };
   struct Camera {
-    std::vector<int> cells;                       // visible cells
-    std::vector<PomRect> rects;                   // their rectangles
-    std::vector<int> start_off, start_idx;        // by ymin
-    std::vector<int> end_off, end_idx;            // by ymax + 1
-    std::vector<int> span_off;                    // per row into spans
-    std::vector<std::pair<int, int>> spans;       // covered [x0, x1)
-    double uncovered = 0;                         // pixels outside every span
-    std::vector<float> view;                      // padded copy of this frame's view
-    double ones = 0, ones_uncovered = 0;          // per frame
-    std::vector<double> col, pn, pnb;             // sweep state, one value per column
-    std::vector<double> sum_n, sum_nb;            // I and J per visible cell
+    std::vector<int> cells;     // visible cells
+    std::vector<Event> events;  // by row
+    std::vector<Run> runs;      // by row
+    std::vector<Row> rows;      // rows with events, in order
+    std::vector<double> cb;     // per frame: column prefixes of the view over each run
+    std::vector<double> cb_last;  // per frame: column sums of the whole view (CB_H)
+    std::vector<double> colsum;   // scratch
+    double ones = 0;              // per frame: sum of the view
+    std::vector<double> d, col, n, base, basenb, ip, iq;  // sweep state, per column
+    std::vector<double> sum_n, sum_nb;                    // I and J per visible cell
   };
 
   bool simd_active() const override { return simd_; }
@@ -310,73 +321,96 @@ class FastSolver final : public Solver {
     Camera& cam = cams_[static_cast<std::size_t>(camera)];
     const int w = geometry_.view_width;
     const int h = geometry_.view_height;
-    double ones = 0, in_spans = 0;
-    for (int y = 0; y < h; ++y) {
-      const float* src = view + static_cast<std::size_t>(y) * w;
-      float* dst = cam.view.data() + static_cast<std::size_t>(y) * stride_;
-      std::copy(src, src + w, dst);
-      for (int x = 0; x < w; ++x) ones += src[x];
-      for (int s = cam.span_off[static_cast<std::size_t>(y)]; s < cam.span_off[static_cast<std::size_t>(y) + 1]; ++s) {
-        const auto [x0, x1] = cam.spans[static_cast<std::size_t>(s)];
-        for (int x = x0; x < std::min(x1, w); ++x) in_spans += src[x];
+    double* colsum = cam.colsum.data();
+    std::fill(cam.colsum.begin(), cam.colsum.end(), 0.0);
+    std::size_t next = 0;
+    for (int y = 0; y <= h; ++y) {
+      if (next < cam.rows.size() && cam.rows[next].y == y) {
+        const Row& row = cam.rows[next++];
+        for (int i = row.run0; i < row.run1; ++i) {
+          const Run& run = cam.runs[static_cast<std::size_t>(i)];
+          std::copy(colsum + run.x0, colsum + run.x1, cam.cb.data() + run.cb);
+        }
       }
+      if (y == h) break;
+      const float* src = view + static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) colsum[x] += src[x];
     }
+    double ones = 0;
+    for (int x = 0; x < w; ++x) ones += colsum[x];
+    std::copy(colsum, colsum + w, cam.cb_last.data());
     cam.ones = ones;
-    cam.ones_uncovered = ones - in_spans;
   }
 
   void begin_iteration(std::span<const double> absence) override {
-    for (std::size_t k = 0; k < absence.size(); ++k) {
-      active_[k] = absence[k] <= params_.proba_ignored;
-      log_a_[k] = std::max(std::log(absence[k]), -700.0);
-    }
+    kernels_->log_floor(absence.data(), log_a_.data(), static_cast<int>(absence.size()), -700.0);
+    for (std::size_t k = 0; k < absence.size(); ++k) active_[k] = absence[k] <= params_.proba_ignored;
   }
+
+  void exp_in_place(std::span<double> v) override { kernels_->exp_in_place(v.data(), static_cast<int>(v.size())); }
 
   void camera_log_ratio(int camera, std::span<const double> absence, std::span<double> ratio) override {
     Camera& cam = cams_[static_cast<std::size_t>(camera)];
     const detail::Kernels& kern = *kernels_;
     const int w = geometry_.view_width;
     const int h = geometry_.view_height;
+    double* d = cam.d.data();
     double* col = cam.col.data();
-    double* pn = cam.pn.data();
-    double* pnb = cam.pnb.data();
+    double* n = cam.n.data();
+    double* base = cam.base.data();
+    double* basenb = cam.basenb.data();
+    double* ip = cam.ip.data();
+    double* iq = cam.iq.data();
+    std::fill(cam.d.begin(), cam.d.end(), 0.0);
     std::fill(cam.col.begin(), cam.col.end(), 0.0);
-    std::fill(cam.pn.begin(), cam.pn.end(), 0.0);
-    std::fill(cam.pnb.begin(), cam.pnb.end(), 0.0);
-    double s2[2];
-    for (int y = 0; y <= h; ++y) {
-      // Rectangles whose last row was y - 1: close their sums, take their log out.
-      for (int i = cam.end_off[static_cast<std::size_t>(y)]; i < cam.end_off[static_cast<std::size_t>(y) + 1]; ++i) {
-        const int j = cam.end_idx[static_cast<std::size_t>(i)];
-        const PomRect& r = cam.rects[static_cast<std::size_t>(j)];
-        kern.sum2(pn, pnb, r.xmin, r.xmax, s2);
-        cam.sum_n[static_cast<std::size_t>(j)] += s2[0];
-        cam.sum_nb[static_cast<std::size_t>(j)] += s2[1];
-        const int k = cam.cells[static_cast<std::size_t>(j)];
-        if (active_[static_cast<std::size_t>(k)]) kern.add(col, r.xmin, r.xmax, -log_a_[static_cast<std::size_t>(k)]);
+    std::fill(cam.n.begin(), cam.n.end(), 1.0);
+    std::fill(cam.base.begin(), cam.base.end(), 0.0);
+    std::fill(cam.basenb.begin(), cam.basenb.end(), 0.0);
+    const Event* events = cam.events.data();
+    const Run* runs = cam.runs.data();
+    const double* cb = cam.cb.data();
+    double* sum_n = cam.sum_n.data();
+    double* sum_nb = cam.sum_nb.data();
+    const double* log_a = log_a_.data();
+    const std::uint8_t* active = active_.data();
+    for (const Row& row : cam.rows) {
+      const double y = row.y;
+      for (int i = row.run0; i < row.run1; ++i) {
+        const Run& run = runs[i];
+        kern.read_prefix(base, basenb, n, cb + run.cb, y, run.x0, run.x1, ip, iq);
       }
-      if (y == h) break;
-      // Rectangles whose first row is y: open their sums, put their log in.
-      for (int i = cam.start_off[static_cast<std::size_t>(y)]; i < cam.start_off[static_cast<std::size_t>(y) + 1]; ++i) {
-        const int j = cam.start_idx[static_cast<std::size_t>(i)];
-        const PomRect& r = cam.rects[static_cast<std::size_t>(j)];
-        kern.sum2(pn, pnb, r.xmin, r.xmax, s2);
-        cam.sum_n[static_cast<std::size_t>(j)] = -s2[0];
-        cam.sum_nb[static_cast<std::size_t>(j)] = -s2[1];
-        const int k = cam.cells[static_cast<std::size_t>(j)];
-        if (active_[static_cast<std::size_t>(k)]) kern.add(col, r.xmin, r.xmax, log_a_[static_cast<std::size_t>(k)]);
+      for (int i = row.ev0; i < row.ev1; ++i) {
+        const Event& e = events[i];
+        const double sn = ip[e.x1] - ip[e.x0];
+        const double snb = iq[e.x1] - iq[e.x0];
+        if (e.sign > 0) {
+          sum_n[e.j] += sn;
+          sum_nb[e.j] += snb;
+        } else {
+          sum_n[e.j] = -sn;
+          sum_nb[e.j] = -snb;
+        }
+        if (active[e.k]) {
+          // Opening: log a enters columns [x0, x1); closing: it leaves.
+          const double v = e.sign > 0 ? -log_a[e.k] : log_a[e.k];
+          d[e.x0] += v;
+          d[e.x1] -= v;
+        }
       }
-      // The row itself, covered spans only (N = 1 elsewhere).
-      const float* b = cam.view.data() + static_cast<std::size_t>(y) * stride_;
-      for (int s = cam.span_off[static_cast<std::size_t>(y)]; s < cam.span_off[static_cast<std::size_t>(y) + 1]; ++s) {
-        const auto [x0, x1] = cam.spans[static_cast<std::size_t>(s)];
-        kern.row_span(col, b, pn, pnb, x0, x1);
+      if (row.y == h) break;
+      for (int i = row.run0; i < row.run1; ++i) {
+        const Run& run = runs[i];
+        const double carry = run.x0 > 0 ? col[run.x0 - 1] : 0.0;
+        kern.update_columns(d, carry, col, n, base, basenb, cb + run.cb, y, run.x0, run.x1);
       }
     }
-    double s = cam.uncovered, snb = cam.ones_uncovered;
+    // Whole-image sums: the column prefixes at y = H.
+    const double hh = h;
+    const double* cbl = cam.cb_last.data();
+    double s = 0, snb = 0;
     for (int x = 0; x < w; ++x) {
-      s += pn[x];
-      snb += pnb[x];
+      s += base[x] + n[x] * hh;
+      snb += basenb[x] + n[x] * cbl[x];
     }
     const double area = static_cast<double>(w) * h * (1 + params_.unexplained) - s;
     const double diff = area + (2 * snb - cam.ones);
@@ -389,7 +423,6 @@ class FastSolver final : public Solver {
 
   const detail::Kernels* kernels_ = nullptr;
   bool simd_ = false;
-  int stride_ = 0;
   std::vector<double> log_a_;
   std::vector<std::uint8_t> active_;
   std::vector<Camera> cams_;
@@ -412,6 +445,10 @@ Solver::Solver(Geometry geometry, Params params, SolverOptions options)
 Solver::~Solver() = default;
 
 bool Solver::uses_simd() const { return simd_active(); }
+
+void Solver::exp_in_place(std::span<double> v) {
+  for (double& x : v) x = std::exp(x);
+}
 
 Result<std::unique_ptr<Solver>> Solver::create(Geometry geometry, Params params, SolverOptions options) {
   if (geometry.view_width <= 0 || geometry.view_height <= 0) {
@@ -527,9 +564,11 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
       const std::vector<double>& r = per_camera_[static_cast<std::size_t>(c)];
       for (std::size_t k = 0; k < g; ++k) total_[k] += r[k];
     }
+    for (std::size_t k = 0; k < g; ++k) total_[k] += log_prior_ratio_[k];
+    exp_in_place(total_);
     double e = 0;
     for (std::size_t k = 0; k < g; ++k) {
-      const double np = s * absence_[k] + (1 - s) / (1 + std::exp(log_prior_ratio_[k] + total_[k]));
+      const double np = s * absence_[k] + (1 - s) / (1 + total_[k]);
       e = std::max(e, std::abs(absence_[k] - np));
       absence_[k] = np;
     }

@@ -135,6 +135,8 @@ class Solver {
   // Adds camera c's log ratio of every visible cell to ratio (size nb_cells,
   // zeroed by the caller) for absence probabilities `absence`.
   virtual void camera_log_ratio(int camera, std::span<const double> absence, std::span<double> ratio) = 0;
+  // v[k] = exp(v[k]) (step 4 of an iteration); std::exp unless overridden.
+  virtual void exp_in_place(std::span<double> v);
   virtual bool simd_active() const { return false; }
 
   Geometry geometry_;
