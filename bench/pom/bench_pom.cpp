@@ -4,8 +4,9 @@
 //  (b) a generated room like the seed's: deploy/rooms/paper-room.textproto
 //      (7.1 x 6.9 m, 20 cm cells, four corner cameras) with the views set to
 //      640x480, three people walking, 1 % of the pixels flipped.
-// Prints ms per frame (median, p90), iterations, the ratio, peak RSS and
-// whether the targets hold. Run it pinned to one core: taskset -c 1 bench_pom.
+// Prints ms per frame (median, p90; thread CPU time and wall time),
+// iterations, the ratio, the largest difference, peak RSS and whether each
+// target holds (judged on CPU time). Run it pinned to one core: taskset -c 1 bench_pom.
 #include <sys/resource.h>
 #include <time.h>
 
@@ -46,7 +47,9 @@ double thread_cpu_ms() {
 
 struct Figures {
   double median_ms = 0, p90_ms = 0, mean_iterations = 0;
-  double cpu_median_ms = 0;  // the solving thread's CPU time: less sensitive to a loaded machine
+  // The solving thread's CPU time (CLOCK_THREAD_CPUTIME_ID): less sensitive
+  // than wall time to the other processes sharing this machine's cores.
+  double cpu_median_ms = 0, cpu_p90_ms = 0, cpu_per_iteration_us = 0;
   std::vector<std::vector<double>> answers;
 };
 
@@ -86,7 +89,11 @@ Figures run(const Scene& s, pom::SolverKind kind, std::size_t max_frames) {
   f.median_ms = percentile(ms, 0.5);
   f.p90_ms = percentile(ms, 0.9);
   f.cpu_median_ms = percentile(cpu, 0.5);
+  f.cpu_p90_ms = percentile(cpu, 0.9);
   f.mean_iterations = iterations / static_cast<double>(n);
+  double cpu_total = 0;
+  for (double c : cpu) cpu_total += c;
+  f.cpu_per_iteration_us = cpu_total * 1e3 / iterations;
   return f;
 }
 
@@ -189,21 +196,58 @@ double max_difference(const Figures& a, const Figures& b) {
   return d;
 }
 
-// Runs both solvers on a scene, prints the figures; returns fast's ratio.
-double compare(const Scene& s, std::size_t naive_frames, double* fast_median = nullptr) {
+void print(const char* name, const Figures& f) {
+  std::printf("  %-5s: cpu %8.2f ms/frame median, %8.2f p90 | wall %8.2f median, %8.2f p90 | %.1f iterations/frame, "
+              "%.1f us cpu/iteration (%zu frames)\n",
+              name, f.cpu_median_ms, f.cpu_p90_ms, f.median_ms, f.p90_ms, f.mean_iterations, f.cpu_per_iteration_us,
+              f.answers.size());
+}
+
+struct Comparison {
+  Figures naive, fast;
+  bool with_naive = false;
+  double cpu_ratio = 0, wall_ratio = 0, max_dq = 0;
+};
+
+// Runs both solvers on a scene (naive on its first naive_frames frames, none
+// when 0) and prints the figures.
+Comparison compare(const Scene& s, std::size_t naive_frames) {
   std::printf("%s\n", s.name.c_str());
-  const Figures naive = run(s, pom::SolverKind::naive, naive_frames);
-  const Figures fast = run(s, pom::SolverKind::fast, s.frames.size());
-  std::printf("  naive: %8.2f ms/frame median, %8.2f p90 (cpu %8.2f), %.1f iterations/frame (%zu frames)\n",
-              naive.median_ms, naive.p90_ms, naive.cpu_median_ms, naive.mean_iterations, naive.answers.size());
-  std::printf("  fast : %8.2f ms/frame median, %8.2f p90 (cpu %8.2f), %.1f iterations/frame (%zu frames), %.1f frames/s\n",
-              fast.median_ms, fast.p90_ms, fast.cpu_median_ms, fast.mean_iterations, fast.answers.size(),
-              1000 / fast.median_ms);
-  const double ratio = naive.median_ms / fast.median_ms;
-  std::printf("  ratio naive/fast (medians): %.1fx (cpu %.1fx); max |q_naive - q_fast| %.2g\n", ratio,
-              naive.cpu_median_ms / fast.cpu_median_ms, max_difference(naive, fast));
-  if (fast_median) *fast_median = fast.median_ms;
-  return ratio;
+  Comparison c;
+  c.with_naive = naive_frames > 0;
+  if (c.with_naive) {
+    c.naive = run(s, pom::SolverKind::naive, naive_frames);
+    print("naive", c.naive);
+  }
+  c.fast = run(s, pom::SolverKind::fast, s.frames.size());
+  print("fast", c.fast);
+  std::printf("  fast: %.1f frames/s by cpu time, %.1f by wall time\n", 1000 / c.fast.cpu_median_ms,
+              1000 / c.fast.median_ms);
+  if (c.with_naive) {
+    c.cpu_ratio = c.naive.cpu_median_ms / c.fast.cpu_median_ms;
+    c.wall_ratio = c.naive.median_ms / c.fast.median_ms;
+    c.max_dq = max_difference(c.naive, c.fast);
+    std::printf("  ratio naive/fast (medians): cpu %.1fx, wall %.1fx; max |q_naive - q_fast| %.2g over %zu frames\n",
+                c.cpu_ratio, c.wall_ratio, c.max_dq, c.naive.answers.size());
+  }
+  return c;
+}
+
+std::string load_average() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return "unknown";
+  char buf[128] = {};
+  const bool ok = std::fgets(buf, sizeof buf, f) != nullptr;
+  std::fclose(f);
+  std::string out = ok ? buf : "unknown";
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+bool verdict(const char* what, bool holds, bool& ok) {
+  std::printf("  target %s: %s\n", what, holds ? "HOLDS" : "MISSED");
+  ok = ok && holds;
+  return holds;
 }
 
 }  // namespace
@@ -211,44 +255,56 @@ double compare(const Scene& s, std::size_t naive_frames, double* fast_median = n
 int main(int argc, char** argv) {
   int frames_b = 30;
   std::size_t naive_frames_b = 10;
+  bool naive = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::printf(
-          "usage: bench_pom [--frames N] [--naive-frames N]\n"
+          "usage: bench_pom [--frames N] [--naive-frames N] [--fast-only]\n"
           "  --frames N        frames of the generated room (b) for fast (default 30)\n"
-          "  --naive-frames N  how many of them naive solves (default 10; ~1 s each)\n"
-          "Run pinned to one core: taskset -c 1 bench_pom\n");
+          "  --naive-frames N  how many of them naive solves (default 10; ~1-2 s each)\n"
+          "  --fast-only       time the fast solver only (no ratios, no ratio verdicts)\n"
+          "Times are per frame: the solving thread's CPU time (the verdicts use it: the\n"
+          "cores are shared) and wall time. Run pinned to one core: taskset -c 1 bench_pom\n");
       return 0;
     } else if (a == "--frames" && i + 1 < argc) {
       frames_b = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--naive-frames" && i + 1 < argc) {
       naive_frames_b = static_cast<std::size_t>(std::max(1, std::atoi(argv[++i])));
+    } else if (a == "--fast-only") {
+      naive = false;
     } else {
       std::fprintf(stderr, "bench_pom: unknown argument '%s' (see --help)\n", a.c_str());
       return 2;
     }
   }
   const bool simd = pom::Solver::create(pom::Geometry{1, 1, 1, {{PomRect::not_visible()}}}, {}).value()->uses_simd();
-  std::printf("bench_pom: fast kernels %s, one thread\n", simd ? "AVX2/FMA" : "scalar (no AVX2/FMA)");
+  std::printf("bench_pom: fast kernels %s, one thread; load average at start: %s\n",
+              simd ? "AVX-512 (double)" : "scalar (no AVX-512)", load_average().c_str());
   bool ok = true;
   Scene a;
   if (reference_scene(a)) {
-    const double r = compare(a, a.frames.size());
-    std::printf("  target fast >= 5x naive on (a): %s\n", r >= 5 ? "HOLDS" : "MISSED");
-    ok = ok && r >= 5;
+    const Comparison c = compare(a, naive ? a.frames.size() : 0);
+    if (c.with_naive) {
+      verdict("fast >= 5x naive on (a), cpu medians", c.cpu_ratio >= 5, ok);
+      verdict("max |q_naive - q_fast| <= 1e-4 on (a)", c.max_dq <= 1e-4, ok);
+    }
   }
   Scene b;
   if (generated_scene(b, frames_b, 640, 480)) {
-    double fast_ms = 0;
-    const double r = compare(b, naive_frames_b, &fast_ms);
-    std::printf("  target fast >= 20x naive on (b): %s\n", r >= 20 ? "HOLDS" : "MISSED");
-    std::printf("  target 25 frames/s on one core on (b): %s (%.1f frames/s)\n", 1000 / fast_ms >= 25 ? "HOLDS" : "MISSED",
-                1000 / fast_ms);
-    ok = ok && r >= 20 && 1000 / fast_ms >= 25;
+    const Comparison c = compare(b, naive ? naive_frames_b : 0);
+    if (c.with_naive) {
+      verdict("fast >= 20x naive on (b), cpu medians", c.cpu_ratio >= 20, ok);
+      verdict("max |q_naive - q_fast| <= 1e-4 on (b)", c.max_dq <= 1e-4, ok);
+    }
+    char what[128];
+    std::snprintf(what, sizeof what, "25 frames/s on one core on (b): cpu median %.2f ms <= 40 ms",
+                  c.fast.cpu_median_ms);
+    verdict(what, c.fast.cpu_median_ms <= 40, ok);
   }
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  std::printf("peak RSS: %.1f MiB\n", static_cast<double>(ru.ru_maxrss) / 1024.0);
+  std::printf("peak RSS: %.1f MiB; load average at end: %s\n", static_cast<double>(ru.ru_maxrss) / 1024.0,
+              load_average().c_str());
   return ok ? 0 : 1;
 }

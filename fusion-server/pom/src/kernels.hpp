@@ -15,14 +15,14 @@
 namespace pomnet::pom::detail {
 
 struct Kernels {
-  // For x in [x0, x1): p = base[x] + n[x] * y, q = basenb[x] + n[x] * cb[x - x0];
-  // ip[x0] = iq[x0] = 0 and ip[x + 1] = ip[x] + p, iq[x + 1] = iq[x] + q.
-  void (*read_prefix)(const double* base, const double* basenb, const double* n, const double* cb, double y,
-                      int x0, int x1, double* ip, double* iq);
-  // For x in [x0, x1): col[x] = carry + sum of d[x0..x]; m = exp(col[x]);
-  // base[x] += (n[x] - m) * y; basenb[x] += (n[x] - m) * cb[x - x0]; n[x] = m.
-  void (*update_columns)(const double* d, double carry, double* col, double* n, double* base, double* basenb,
-                         const double* cb, double y, int x0, int x1);
+  // One run of columns [x0, x1) at row y, after the row's rectangles have
+  // entered or left the difference array d: for each x, col[x] = carry + sum
+  // of d[x0..x]; m = exp(col[x]); base[x] += (n[x] - m) * y; basenb[x] +=
+  // (n[x] - m) * cb[x - x0]; n[x] = m (so the prefixes at row y are kept);
+  // then p = base[x] + m * y, q = basenb[x] + m * cb[x - x0] (P_y and Q_y) are
+  // summed along x: ip[x0] = iq[x0] = 0, ip[x + 1] = ip[x] + p, same for iq.
+  void (*sweep_run)(const double* d, double carry, double* col, double* n, double* base, double* basenb,
+                    const double* cb, double y, int x0, int x1, double* ip, double* iq);
   // out[k] = max(log(a[k]), floor) for k in [0, count).
   void (*log_floor)(const double* a, double* out, int count, double floor);
   // v[k] = exp(v[k]) for k in [0, count).

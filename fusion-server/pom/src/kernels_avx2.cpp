@@ -91,42 +91,37 @@ POMNET_AVX512 inline __m512d log8(__m512d a) {
   return _mm512_fmadd_pd(e, _mm512_set1_pd(6.93147180369123816490e-01), lo);
 }
 
-POMNET_AVX512 void read_prefix_avx512(const double* base, const double* basenb, const double* n,
-                                      const double* cb, double y, int x0, int x1, double* ip, double* iq) {
+POMNET_AVX512 void sweep_run_avx512(const double* d, double carry, double* col, double* n, double* base,
+                                    double* basenb, const double* cb, double y, int x0, int x1, double* ip,
+                                    double* iq) {
   ip[x0] = 0;
   iq[x0] = 0;
   const __m512d yv = _mm512_set1_pd(y);
+  __m512d cc = _mm512_set1_pd(carry);
   __m512d cp = _mm512_setzero_pd();
   __m512d cq = _mm512_setzero_pd();
   for (int x = x0; x < x1; x += 8) {
-    const __mmask8 m = lanes(x1 - x);
-    const __m512d nv = _mm512_maskz_loadu_pd(m, n + x);
-    const __m512d p = _mm512_fmadd_pd(nv, yv, _mm512_maskz_loadu_pd(m, base + x));
-    const __m512d q = _mm512_fmadd_pd(nv, _mm512_maskz_loadu_pd(m, cb + (x - x0)), _mm512_maskz_loadu_pd(m, basenb + x));
+    const __mmask8 k = lanes(x1 - x);
+    const __m512d v = _mm512_add_pd(scan8(_mm512_maskz_loadu_pd(k, d + x)), cc);
+    _mm512_mask_storeu_pd(col + x, k, v);
+    cc = last_lane(v);
+    const __m512d m = exp8(v);
+    const __m512d dn = _mm512_sub_pd(_mm512_maskz_loadu_pd(k, n + x), m);
+    const __m512d c = _mm512_maskz_loadu_pd(k, cb + (x - x0));
+    const __m512d b = _mm512_fmadd_pd(dn, yv, _mm512_maskz_loadu_pd(k, base + x));
+    const __m512d bnb = _mm512_fmadd_pd(dn, c, _mm512_maskz_loadu_pd(k, basenb + x));
+    _mm512_mask_storeu_pd(base + x, k, b);
+    _mm512_mask_storeu_pd(basenb + x, k, bnb);
+    _mm512_mask_storeu_pd(n + x, k, m);
+    // (Lanes past x1 hold garbage, but lane i of a scan only sees lanes <= i.)
+    const __m512d p = _mm512_fmadd_pd(m, yv, b);
+    const __m512d q = _mm512_fmadd_pd(m, c, bnb);
     const __m512d sp = _mm512_add_pd(scan8(p), cp);
     const __m512d sq = _mm512_add_pd(scan8(q), cq);
-    _mm512_mask_storeu_pd(ip + x + 1, m, sp);
-    _mm512_mask_storeu_pd(iq + x + 1, m, sq);
+    _mm512_mask_storeu_pd(ip + x + 1, k, sp);
+    _mm512_mask_storeu_pd(iq + x + 1, k, sq);
     cp = last_lane(sp);
     cq = last_lane(sq);
-  }
-}
-
-POMNET_AVX512 void update_columns_avx512(const double* d, double carry, double* col, double* n, double* base,
-                                         double* basenb, const double* cb, double y, int x0, int x1) {
-  const __m512d yv = _mm512_set1_pd(y);
-  __m512d c = _mm512_set1_pd(carry);
-  for (int x = x0; x < x1; x += 8) {
-    const __mmask8 m = lanes(x1 - x);
-    const __m512d v = _mm512_add_pd(scan8(_mm512_maskz_loadu_pd(m, d + x)), c);
-    _mm512_mask_storeu_pd(col + x, m, v);
-    c = last_lane(v);
-    const __m512d e = exp8(v);
-    const __m512d dn = _mm512_sub_pd(_mm512_maskz_loadu_pd(m, n + x), e);
-    _mm512_mask_storeu_pd(base + x, m, _mm512_fmadd_pd(dn, yv, _mm512_maskz_loadu_pd(m, base + x)));
-    _mm512_mask_storeu_pd(basenb + x, m,
-                          _mm512_fmadd_pd(dn, _mm512_maskz_loadu_pd(m, cb + (x - x0)), _mm512_maskz_loadu_pd(m, basenb + x)));
-    _mm512_mask_storeu_pd(n + x, m, e);
   }
 }
 
@@ -149,7 +144,7 @@ POMNET_AVX512 void exp_in_place_avx512(double* v, int count) {
 }  // namespace
 
 const Kernels* simd_kernels() {
-  static const Kernels kernels{&read_prefix_avx512, &update_columns_avx512, &log_floor_avx512,
+  static const Kernels kernels{&sweep_run_avx512, &log_floor_avx512,
                                &exp_in_place_avx512};
   static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
   return supported ? &kernels : nullptr;

@@ -7,29 +7,26 @@
 namespace pomnet::pom::detail {
 namespace {
 
-void read_prefix_scalar(const double* base, const double* basenb, const double* n, const double* cb, double y,
-                        int x0, int x1, double* ip, double* iq) {
+void sweep_run_scalar(const double* d, double carry, double* col, double* n, double* base, double* basenb,
+                      const double* cb, double y, int x0, int x1, double* ip, double* iq) {
   double sp = 0, sq = 0;
   ip[x0] = 0;
   iq[x0] = 0;
-  for (int x = x0; x < x1; ++x) {
-    sp += base[x] + n[x] * y;
-    sq += basenb[x] + n[x] * cb[x - x0];
-    ip[x + 1] = sp;
-    iq[x + 1] = sq;
-  }
-}
-
-void update_columns_scalar(const double* d, double carry, double* col, double* n, double* base, double* basenb,
-                           const double* cb, double y, int x0, int x1) {
   for (int x = x0; x < x1; ++x) {
     carry += d[x];
     col[x] = carry;
     const double m = std::exp(carry);
     const double dn = n[x] - m;
-    base[x] += dn * y;
-    basenb[x] += dn * cb[x - x0];
+    const double c = cb[x - x0];
+    const double b = base[x] + dn * y;
+    const double bnb = basenb[x] + dn * c;
+    base[x] = b;
+    basenb[x] = bnb;
     n[x] = m;
+    sp += b + m * y;
+    sq += bnb + m * c;
+    ip[x + 1] = sp;
+    iq[x + 1] = sq;
   }
 }
 
@@ -44,7 +41,7 @@ void exp_in_place_scalar(double* v, int count) {
 }  // namespace
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&read_prefix_scalar, &update_columns_scalar, &log_floor_scalar,
+  static const Kernels kernels{&sweep_run_scalar, &log_floor_scalar,
                                &exp_in_place_scalar};
   return kernels;
 }

@@ -374,11 +374,23 @@ class FastSolver final : public Solver {
     const double* log_a = log_a_.data();
     const std::uint8_t* active = active_.data();
     for (const Row& row : cam.rows) {
+      // The row's rectangles enter (opening) or leave (closing) d ...
+      for (int i = row.ev0; i < row.ev1; ++i) {
+        const Event& e = events[i];
+        if (!active[e.k]) continue;
+        const double v = e.sign > 0 ? -log_a[e.k] : log_a[e.k];
+        d[e.x0] += v;
+        d[e.x1] -= v;
+      }
+      // ... the columns follow, and P_y, Q_y are summed along each run ...
       const double y = row.y;
       for (int i = row.run0; i < row.run1; ++i) {
         const Run& run = runs[i];
-        kern.read_prefix(base, basenb, n, cb + run.cb, y, run.x0, run.x1, ip, iq);
+        const double carry = run.x0 > 0 ? col[run.x0 - 1] : 0.0;
+        kern.sweep_run(d, carry, col, n, base, basenb, cb + run.cb, y, run.x0, run.x1, ip, iq);
       }
+      // ... and each rectangle reads its sums in O(1): a closing one adds
+      // P_{ymax+1} - 0 over its columns, an opening one starts at -P_{ymin}.
       for (int i = row.ev0; i < row.ev1; ++i) {
         const Event& e = events[i];
         const double sn = ip[e.x1] - ip[e.x0];
@@ -390,18 +402,6 @@ class FastSolver final : public Solver {
           sum_n[e.j] = -sn;
           sum_nb[e.j] = -snb;
         }
-        if (active[e.k]) {
-          // Opening: log a enters columns [x0, x1); closing: it leaves.
-          const double v = e.sign > 0 ? -log_a[e.k] : log_a[e.k];
-          d[e.x0] += v;
-          d[e.x1] -= v;
-        }
-      }
-      if (row.y == h) break;
-      for (int i = row.run0; i < row.run1; ++i) {
-        const Run& run = runs[i];
-        const double carry = run.x0 > 0 ? col[run.x0 - 1] : 0.0;
-        kern.update_columns(d, carry, col, n, base, basenb, cb + run.cb, y, run.x0, run.x1);
       }
     }
     // Whole-image sums: the column prefixes at y = H.
