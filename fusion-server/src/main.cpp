@@ -46,7 +46,8 @@ constexpr const char* kUsageTail = R"(
 Offline mode (no DDS; deterministic, byte-identical output on every run):
   --offline             run on files instead of DDS (exactly one --room)
   --sim-dir DIR         a `pomnet sim` output folder: DIR/masks, DIR/frames.csv, DIR/uwb.csv
-  --masks DIR           masks, DIR/<camera>/<frame 6 digits>.png (overrides --sim-dir)
+  --masks DIR           masks, DIR/<camera>/<frame 6 digits>.png or mask_<frame>.png
+                        (what pomnet-edge-camera --write-masks writes); overrides --sim-dir
   --frame-times FILE    CSV frame,time_ns (overrides --sim-dir)
   --uwb FILE            UWB log CSV tag,time_ns,x,y,z,sigma (overrides --sim-dir)
   --estimates FILE      where to write the detections CSV (frame,time_ns,x,y,p,tag)

@@ -365,7 +365,7 @@ int run_room_demo(int argc, char** argv) {
     cameras.push_back(std::make_unique<ChildProcess>(
         with_dds({exe.edge_camera, "--room", o.room, "--camera", cam.id(), "--source",
                   (sim_dir / "video" / (cam.id() + ".avi")).string(), "--start-time", start,
-                  "--log-level", "warn"}),
+                  "--write-masks", (o.out / "edge-masks" / cam.id()).string(), "--log-level", "warn"}),
         (logs / ("edge-camera-" + cam.id() + ".log")).string()));
   }
   if (!server.started() || !uwb.started()) return fail("cannot start the fusion server or edge-uwb");
@@ -410,9 +410,14 @@ int run_room_demo(int argc, char** argv) {
   std::printf("[4/4] offline runs on the ideal masks, then the scores\n");
   std::fflush(stdout);
   const fs::path cam_csv = o.out / "offline-camera.csv", fused_csv = o.out / "offline-fused.csv";
+  const fs::path edge_cam_csv = o.out / "offline-edge-camera.csv";
   if (!run_step({exe.fusion_server, "--offline", "--room", o.room, "--sim-dir", sim_dir.string(),
                  "--no-uwb", "--estimates", cam_csv.string()},
                 logs / "offline-camera.log", std::chrono::seconds(1200), error) ||
+      !run_step({exe.fusion_server, "--offline", "--room", o.room, "--sim-dir", sim_dir.string(),
+                 "--masks", (o.out / "edge-masks").string(), "--no-uwb", "--estimates",
+                 edge_cam_csv.string()},
+                logs / "offline-edge-camera.log", std::chrono::seconds(1200), error) ||
       !run_step({exe.fusion_server, "--offline", "--room", o.room, "--sim-dir", sim_dir.string(),
                  "--estimates", fused_csv.string()},
                 logs / "offline-fused.log", std::chrono::seconds(1200), error))
@@ -422,14 +427,16 @@ int run_room_demo(int argc, char** argv) {
                      "--estimates", (sim_dir / "uwb.csv").string(), "--kind", "uwb", "--label", "UWB",
                      "--estimates", cam_csv.string(), "--label", "Camera POM",
                      "--estimates", fused_csv.string(), "--label", "Fused",
+                     "--estimates", edge_cam_csv.string(), "--label", "Edge POM",
                      "--estimates", live_csv.string(), "--label", "Fused live",
                      "--cdf", cdf.string(), "--out-csv", table.string()},
                     (logs / "eval.log").string());
   const auto code = eval.wait_for_exit(120s);
   std::printf("\n%s\n", eval.log().c_str());
   if (!code || *code != 0) return fail("pomnet eval failed; see " + (logs / "eval.log").string());
-  std::printf("Camera POM and Fused: offline on the simulator's ideal masks; Fused live: the\n"
-              "DDS run above (background subtraction of the videos at the edge cameras).\n"
+  std::printf("Camera POM and Fused: offline on the simulator's ideal masks. Edge POM: camera-only,\n"
+              "offline on the masks the edge cameras made by background subtraction of the videos\n"
+              "(--write-masks). Fused live: the DDS run above, from those same edge masks.\n"
               "Error CDF: %s   numbers: %s   logs: %s\n",
               cdf.c_str(), table.c_str(), logs.c_str());
   return failures == 0 ? 0 : 1;

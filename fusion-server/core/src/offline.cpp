@@ -104,8 +104,9 @@ Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input
     }
     frame_of_time[f.time_ns] = f.frame;
     for (const auto& camera : fusion.cameras()) {
-      const auto path = input.masks_dir / camera / mask_name(f.frame);
-      const cv::Mat mask = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+      const auto dir = input.masks_dir / camera;
+      cv::Mat mask = cv::imread((dir / mask_name(f.frame)).string(), cv::IMREAD_GRAYSCALE);
+      if (mask.empty()) mask = cv::imread((dir / ("mask_" + mask_name(f.frame))).string(), cv::IMREAD_GRAYSCALE);
       if (mask.empty()) {
         ++summary.missing_masks;
         continue;

@@ -7,7 +7,9 @@
 // Inputs (the layout `pomnet sim` writes):
 //   masks_dir/<camera id>/<frame, 6 digits>.png   one mask per camera and frame,
 //       nonzero = foreground, the camera's POM view size (or its image size);
-//       a missing file means the camera is absent in that frame
+//       a missing file means the camera is absent in that frame. The names
+//       mask_<frame, 6 digits>.png, as `pomnet-edge-camera --write-masks`
+//       writes them, are read too, so edge masks can be re-solved offline
 //   frame_times  CSV "frame,time_ns": the capture time of every frame
 //   uwb_log      CSV "tag,time_ns,x,y,z,sigma" in the RTLS frame (optional);
 //       the room's UWB transform takes it to the room frame, as edge-uwb does
