@@ -91,22 +91,40 @@ POMNET_AVX512 inline __m512d log8(__m512d a) {
   return _mm512_fmadd_pd(e, _mm512_set1_pd(6.93147180369123816490e-01), lo);
 }
 
-POMNET_AVX512 void sweep_run_avx512(const double* d, double carry, double* col, double* n, double* base,
-                                    double* basenb, const double* cb, double y, int x0, int x1, double* ip,
-                                    double* iq) {
+POMNET_AVX512 void fill_segments_avx512(const Segment* segs, int count, const double* value, const double* fac,
+                                        double* delta, double* factor) {
+  for (int i = 0; i < count; ++i) {
+    const __m512d v = _mm512_set1_pd(value[i]);
+    const __m512d f = _mm512_set1_pd(fac[i]);
+    const int x1 = segs[i].x1;
+    for (int x = segs[i].x0; x < x1; x += 8) {
+      const __mmask8 k = lanes(x1 - x);
+      _mm512_mask_storeu_pd(delta + x, k, v);
+      _mm512_mask_storeu_pd(factor + x, k, f);
+    }
+  }
+}
+
+POMNET_AVX512 void sweep_run_avx512(const double* delta, const double* factor, double* col, double* n,
+                                    double* base, double* basenb, const double* cb, double y, int x0, int x1,
+                                    double* ip, double* iq) {
   ip[x0] = 0;
   iq[x0] = 0;
   const __m512d yv = _mm512_set1_pd(y);
-  __m512d cc = _mm512_set1_pd(carry);
+  const __m512d low = _mm512_set1_pd(-600.0);
   __m512d cp = _mm512_setzero_pd();
   __m512d cq = _mm512_setzero_pd();
   for (int x = x0; x < x1; x += 8) {
     const __mmask8 k = lanes(x1 - x);
-    const __m512d v = _mm512_add_pd(scan8(_mm512_maskz_loadu_pd(k, d + x)), cc);
+    const __m512d before = _mm512_maskz_loadu_pd(k, col + x);
+    const __m512d v = _mm512_add_pd(before, _mm512_maskz_loadu_pd(k, delta + x));
     _mm512_mask_storeu_pd(col + x, k, v);
-    cc = last_lane(v);
-    const __m512d m = exp8(v);
-    const __m512d dn = _mm512_sub_pd(_mm512_maskz_loadu_pd(k, n + x), m);
+    const __m512d old_n = _mm512_maskz_loadu_pd(k, n + x);
+    __m512d m = _mm512_mul_pd(old_n, _mm512_maskz_loadu_pd(k, factor + x));
+    // Near underflow the product loses N (or never gets it back): exp(col).
+    const __mmask8 deep = _mm512_mask_cmp_pd_mask(k, _mm512_min_pd(before, v), low, _CMP_LT_OQ);
+    if (deep) m = _mm512_mask_mov_pd(m, deep, exp8(v));
+    const __m512d dn = _mm512_sub_pd(old_n, m);
     const __m512d c = _mm512_maskz_loadu_pd(k, cb + (x - x0));
     const __m512d b = _mm512_fmadd_pd(dn, yv, _mm512_maskz_loadu_pd(k, base + x));
     const __m512d bnb = _mm512_fmadd_pd(dn, c, _mm512_maskz_loadu_pd(k, basenb + x));
@@ -144,7 +162,7 @@ POMNET_AVX512 void exp_in_place_avx512(double* v, int count) {
 }  // namespace
 
 const Kernels* simd_kernels() {
-  static const Kernels kernels{&sweep_run_avx512, &log_floor_avx512,
+  static const Kernels kernels{&fill_segments_avx512, &sweep_run_avx512, &log_floor_avx512,
                                &exp_in_place_avx512};
   static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
   return supported ? &kernels : nullptr;

@@ -7,15 +7,22 @@
 namespace pomnet::pom::detail {
 namespace {
 
-void sweep_run_scalar(const double* d, double carry, double* col, double* n, double* base, double* basenb,
-                      const double* cb, double y, int x0, int x1, double* ip, double* iq) {
+void fill_segments_scalar(const Segment* segs, int count, const double* value, const double* fac, double* delta,
+                          double* factor) {
+  for (int i = 0; i < count; ++i) {
+    std::fill(delta + segs[i].x0, delta + segs[i].x1, value[i]);
+    std::fill(factor + segs[i].x0, factor + segs[i].x1, fac[i]);
+  }
+}
+
+void sweep_run_scalar(const double* delta, const double* /*factor*/, double* col, double* n, double* base,
+                      double* basenb, const double* cb, double y, int x0, int x1, double* ip, double* iq) {
   double sp = 0, sq = 0;
   ip[x0] = 0;
   iq[x0] = 0;
   for (int x = x0; x < x1; ++x) {
-    carry += d[x];
-    col[x] = carry;
-    const double m = std::exp(carry);
+    col[x] += delta[x];
+    const double m = std::exp(col[x]);
     const double dn = n[x] - m;
     const double c = cb[x - x0];
     const double b = base[x] + dn * y;
@@ -41,7 +48,7 @@ void exp_in_place_scalar(double* v, int count) {
 }  // namespace
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&sweep_run_scalar, &log_floor_scalar,
+  static const Kernels kernels{&fill_segments_scalar, &sweep_run_scalar, &log_floor_scalar,
                                &exp_in_place_scalar};
   return kernels;
 }

@@ -270,6 +270,25 @@ class FastSolver final : public Solver {
           if (before > 0 && depth == 0) cam.runs.back().x1 = x;
         }
         row.run1 = static_cast<int>(cam.runs.size());
+        // Where the row changes col: each event's log enters at one end of its
+        // columns and leaves at the other; between two consecutive distinct
+        // break columns the change is one constant (a segment).
+        const auto b0 = cam.breaks.size();
+        for (int i = row.ev0; i < row.ev1; ++i) {
+          const Event& e = cam.events[static_cast<std::size_t>(i)];
+          // Opening: +log a on [x0, x1); closing: -log a.
+          cam.breaks.push_back(Break{e.x0, e.k, e.sign > 0 ? -1.0 : 1.0});
+          cam.breaks.push_back(Break{e.x1, e.k, e.sign > 0 ? 1.0 : -1.0});
+        }
+        std::stable_sort(cam.breaks.begin() + static_cast<std::ptrdiff_t>(b0), cam.breaks.end(),
+                         [](const Break& a, const Break& b) { return a.x < b.x; });
+        row.seg0 = static_cast<int>(cam.segs.size());
+        for (auto b = b0; b < cam.breaks.size();) {
+          const int x = cam.breaks[b].x;
+          while (b < cam.breaks.size() && cam.breaks[b].x == x) ++b;
+          if (b < cam.breaks.size()) cam.segs.push_back(Seg{x, cam.breaks[b].x, static_cast<int>(b)});
+        }
+        row.seg1 = static_cast<int>(cam.segs.size());
         for (int i = row.run0; i < row.run1; ++i) {
           Run& run = cam.runs[static_cast<std::size_t>(i)];
           run.cb = cb_size;
@@ -280,7 +299,11 @@ class FastSolver final : public Solver {
       cam.cb.assign(static_cast<std::size_t>(cb_size) + 16, 0.0);
       cam.cb_last.assign(cols, 0.0);
       cam.colsum.assign(cols, 0.0);
-      for (auto* v : {&cam.d, &cam.col, &cam.n, &cam.base, &cam.basenb, &cam.ip, &cam.iq}) v->assign(cols, 0.0);
+      for (auto* v : {&cam.delta, &cam.factor, &cam.col, &cam.n, &cam.base, &cam.basenb, &cam.ip, &cam.iq}) {
+        v->assign(cols, 0.0);
+      }
+      cam.seg_delta.assign(cam.segs.size() + 8, 0.0);
+      cam.seg_factor.assign(cam.segs.size() + 8, 0.0);
       cam.sum_n.assign(cam.cells.size(), 0.0);
       cam.sum_nb.assign(cam.cells.size(), 0.0);
     }
@@ -297,21 +320,33 @@ class FastSolver final : public Solver {
     int x0, x1;  // columns [x0, x1)
     int cb;      // offset of its view prefixes in Camera::cb
   };
+  struct Break {
+    int x;        // column where ...
+    int k;        // ... cell k's log a ...
+    double sign;  // ... is added (+1) or taken out (-1) from there on
+  };
+  // Columns [x0, x1) where col changes by one constant, made by the breaks
+  // from the row's first up to b1.
+  using Seg = detail::Segment;
   struct Row {
     int y = 0;
     int ev0 = 0, ev1 = 0;    // events
     int run0 = 0, run1 = 0;  // runs
+    int seg0 = 0, seg1 = 0;  // segments
   };
   struct Camera {
     std::vector<int> cells;     // visible cells
     std::vector<Event> events;  // by row
     std::vector<Run> runs;      // by row
     std::vector<Row> rows;      // rows with events, in order
+    std::vector<Break> breaks;  // by row, sorted by column
+    std::vector<Seg> segs;      // by row
+    std::vector<double> seg_delta, seg_factor;  // per iteration: change of col, exp of it
     std::vector<double> cb;     // per frame: column prefixes of the view over each run
     std::vector<double> cb_last;  // per frame: column sums of the whole view (CB_H)
     std::vector<double> colsum;   // scratch
     double ones = 0;              // per frame: sum of the view
-    std::vector<double> d, col, n, base, basenb, ip, iq;  // sweep state, per column
+    std::vector<double> delta, factor, col, n, base, basenb, ip, iq;  // sweep state, per column
     std::vector<double> sum_n, sum_nb;                    // I and J per visible cell
   };
 
@@ -354,14 +389,14 @@ class FastSolver final : public Solver {
     const detail::Kernels& kern = *kernels_;
     const int w = geometry_.view_width;
     const int h = geometry_.view_height;
-    double* d = cam.d.data();
+    double* delta = cam.delta.data();
+    double* factor = cam.factor.data();
     double* col = cam.col.data();
     double* n = cam.n.data();
     double* base = cam.base.data();
     double* basenb = cam.basenb.data();
     double* ip = cam.ip.data();
     double* iq = cam.iq.data();
-    std::fill(cam.d.begin(), cam.d.end(), 0.0);
     std::fill(cam.col.begin(), cam.col.end(), 0.0);
     std::fill(cam.n.begin(), cam.n.end(), 1.0);
     std::fill(cam.base.begin(), cam.base.end(), 0.0);
@@ -373,21 +408,38 @@ class FastSolver final : public Solver {
     double* sum_nb = cam.sum_nb.data();
     const double* log_a = log_a_.data();
     const std::uint8_t* active = active_.data();
-    for (const Row& row : cam.rows) {
-      // The row's rectangles enter (opening) or leave (closing) d ...
-      for (int i = row.ev0; i < row.ev1; ++i) {
-        const Event& e = events[i];
-        if (!active[e.k]) continue;
-        const double v = e.sign > 0 ? -log_a[e.k] : log_a[e.k];
-        d[e.x0] += v;
-        d[e.x1] -= v;
+    // Each segment's change of col this iteration (static geometry, this
+    // iteration's logs), and its exponential, all at once.
+    {
+      const Break* breaks = cam.breaks.data();
+      double* sd = cam.seg_delta.data();
+      for (const Row& row : cam.rows) {
+        double v = 0;
+        int b = row.seg0 < row.seg1 ? 2 * row.ev0 : 0;
+        for (int i = row.seg0; i < row.seg1; ++i) {
+          const Seg& sg = cam.segs[static_cast<std::size_t>(i)];
+          for (; b < sg.b1; ++b) {
+            if (active[breaks[b].k]) v += breaks[b].sign * log_a[breaks[b].k];
+          }
+          sd[i] = v;
+        }
       }
+      std::copy(cam.seg_delta.begin(), cam.seg_delta.end(), cam.seg_factor.begin());
+      kern.exp_in_place(cam.seg_factor.data(), static_cast<int>(cam.segs.size()));
+    }
+    const Seg* segs = cam.segs.data();
+    const double* seg_delta = cam.seg_delta.data();
+    const double* seg_factor = cam.seg_factor.data();
+    for (const Row& row : cam.rows) {
+      // The row's rectangles enter (opening) or leave (closing) col: the
+      // change per column, and its exponential, from the segments ...
+      kern.fill_segments(segs + row.seg0, row.seg1 - row.seg0, seg_delta + row.seg0, seg_factor + row.seg0, delta,
+                         factor);
       // ... the columns follow, and P_y, Q_y are summed along each run ...
       const double y = row.y;
       for (int i = row.run0; i < row.run1; ++i) {
         const Run& run = runs[i];
-        const double carry = run.x0 > 0 ? col[run.x0 - 1] : 0.0;
-        kern.sweep_run(d, carry, col, n, base, basenb, cb + run.cb, y, run.x0, run.x1, ip, iq);
+        kern.sweep_run(delta, factor, col, n, base, basenb, cb + run.cb, y, run.x0, run.x1, ip, iq);
       }
       // ... and each rectangle reads its sums in O(1): a closing one adds
       // P_{ymax+1} - 0 over its columns, an opening one starts at -P_{ymin}.
