@@ -127,7 +127,7 @@ class FusionServerProcess : public ::testing::Test {
   std::atomic<int> maps_received_{0};
 };
 
-TEST_F(FusionServerProcess, PublishesTaggedDetectionsAndKeepsGoingWhenACameraVanishes) {
+TEST_F(FusionServerProcess, PublishesTaggedDetectionsAndKeepsGoingWhenACameraVanishesAndReturns) {
   const Eigen::Vector2d alice(1.6, 2.4);
   auto& clock = SystemClock::instance();
   constexpr int kFrames = 60;
@@ -135,7 +135,9 @@ TEST_F(FusionServerProcess, PublishesTaggedDetectionsAndKeepsGoingWhenACameraVan
     const TimeNs t = clock.now_ns();
     if (f % 5 == 0) publish_tag("7", t, alice.x() + 0.1, alice.y() - 0.1);
     publish_frame("a", 0, f, t, alice);
-    if (f < kFrames / 2) publish_frame("b", 1, f, t - 3 * kNsPerMs, alice);  // b vanishes halfway
+    // Camera b vanishes for the middle third, then comes back.
+    const bool b_up = f < kFrames / 3 || f >= 2 * kFrames / 3;
+    if (b_up) publish_frame("b", 1, f, t - 3 * kNsPerMs, alice);
     std::this_thread::sleep_for(40ms);
   }
   std::this_thread::sleep_for(500ms);
@@ -158,8 +160,11 @@ TEST_F(FusionServerProcess, PublishesTaggedDetectionsAndKeepsGoingWhenACameraVan
     EXPECT_GT(d.latency_ns(), 0);
     EXPECT_LT(d.latency_ns(), 2 * kNsPerSecond);
   }
-  EXPECT_GE(with_both, kFrames / 4);
-  EXPECT_GE(with_a_only, kFrames / 4) << "the room must go on with camera a alone";
+  EXPECT_GE(with_both, kFrames / 2);
+  EXPECT_GE(with_a_only, kFrames / 5) << "the room must go on with camera a alone";
+  // Camera b is back in the last sets.
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got.back().cameras_used().size(), 2u);
   EXPECT_GE(tagged, kFrames / 2);
 
   // SIGTERM: a clean exit, soon.
