@@ -1,1 +1,37 @@
-# deployment tests
+# deployment tests: the deploy/ profiles, pomnet doctor, the install tree.
+pomnet_test(NAME test_deploy_profiles SOURCES profiles_test.cpp DEPS pomnet::dds pomnet::idl)
+target_compile_definitions(test_deploy_profiles PRIVATE POMNET_TOOL="$<TARGET_FILE:pomnet>")
+add_dependencies(test_deploy_profiles pomnet)
+
+pomnet_test(NAME test_deploy_doctor SOURCES doctor_test.cpp
+  DEPS pomnet::dds pomnet::idl pomnet::config pomnet::geometry pomnet::rle)
+target_compile_definitions(test_deploy_doctor PRIVATE
+  POMNET_TOOL="$<TARGET_FILE:pomnet>"
+  POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>")
+add_dependencies(test_deploy_doctor pomnet pomnet-fusion-server)
+
+# Builds a Cyclone DDS C peer at test time (cc, idlc); skips when Cyclone
+# cannot be installed.
+pomnet_test(NAME test_deploy_cyclone SOURCES cyclone_test.cpp
+  DEPS pomnet::dds pomnet::idl pomnet::config pomnet::geometry pomnet::rle)
+target_compile_definitions(test_deploy_cyclone PRIVATE
+  POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>")
+add_dependencies(test_deploy_cyclone pomnet-fusion-server)
+
+# Stands in for a room's edge processes (silhouettes of every camera, tag 7).
+add_executable(deploy_room_publisher room_publisher.cpp)
+target_link_libraries(deploy_room_publisher PRIVATE pomnet::dds pomnet::idl pomnet::config pomnet::geometry
+  pomnet::rle pomnet_warnings)
+
+# Network namespaces as hosts (needs root; skips otherwise).
+pomnet_test(NAME test_deploy_netns SOURCES netns_test.cpp DEPS pomnet::core)
+target_compile_definitions(test_deploy_netns PRIVATE
+  POMNET_TOOL="$<TARGET_FILE:pomnet>"
+  POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>"
+  POMNET_ROOM_PUBLISHER="$<TARGET_FILE:deploy_room_publisher>")
+add_dependencies(test_deploy_netns pomnet pomnet-fusion-server deploy_room_publisher)
+
+# `cmake --install` into a temporary prefix: everything there, units valid.
+add_test(NAME DeployInstall.InstallTreeAndUnits
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)

@@ -1,12 +1,318 @@
-#include <cstdio>
+// pomnet doctor: what is alive on DDS, per room. Listens for S seconds to
+// pomnet/status (transient local: every live node's last heartbeat arrives at
+// once), pomnet/silhouettes, pomnet/uwb and pomnet/detections in every room's
+// partition, then prints per room the nodes seen, the silhouette rate per
+// camera, the reading rate per tag, the detections rate, and the cameras a
+// room description expects but nobody publishes.
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pomnet/config/room.hpp"
+#include "pomnet/dds/endpoint.hpp"
+#include "pomnet/dds/logging.hpp"
+#include "pomnet/dds/participant.hpp"
+#include "pomnet/dds/partition.hpp"
+#include "pomnet/dds/shutdown.hpp"
+#include "pomnet/dds/topics.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace pomnet::tools {
+namespace {
 
-int run_doctor(int, char**) {
-  std::fprintf(stderr, "pomnet doctor: not built yet\n");
-  return 2;
+using namespace std::chrono_literals;
+
+constexpr const char* kHelp =
+    "usage: pomnet doctor [options]\n"
+    "\n"
+    "Listens to DDS for a while and prints, per room: the pomnet processes seen\n"
+    "(their last heartbeat on pomnet/status: kind, host, pid, state, rate and\n"
+    "every nonzero drop/loss/error counter), the silhouette rate of each\n"
+    "camera, the reading rate of each UWB tag, the detections rate, and the\n"
+    "cameras that a room description expects but that publish nothing.\n"
+    "All rooms are watched (partition pomnet.room.*).\n"
+    "\n"
+    "options:\n"
+    "  --duration S          seconds to listen (default 3, 0.5..3600)\n"
+    "  --room FILE           room description (protobuf text) whose cameras are\n"
+    "                        expected; repeat for more rooms. The room is listed\n"
+    "                        even when nothing of it is seen.\n"
+    "  --stale S             a heartbeat older than S seconds is marked STALE\n"
+    "                        (default 3)\n"
+    "  --log-level L         trace, debug, info, warn, error, off (default warn)\n"
+    "%s"
+    "  -h, --help            this text\n"
+    "\n"
+    "Use the same profile and domain as the processes (on an installed box:\n"
+    "/etc/pomnet/pomnet.env sets FASTRTPS_DEFAULT_PROFILES_FILE).\n"
+    "\n"
+    "exit status: 0 something was seen and no expected camera is missing;\n"
+    "1 nothing seen, or an expected camera is missing; 2 bad arguments;\n"
+    "3 a room file or the DDS setup failed.\n";
+
+struct Options {
+  double duration_s = 3.0;
+  double stale_s = 3.0;
+  std::vector<std::string> room_files;
+  std::string log_level = "warn";
+  dds::ParticipantOptions dds;
+};
+
+struct NodeSeen {
+  pomnet::NodeStatus status;
+  int heartbeats = 0;  // received while listening (the first may be history)
+};
+
+// Arrivals of one stream. The rate is measured between its first and last
+// arrival, so the time discovery took does not count.
+struct Stream {
+  std::uint64_t count = 0;
+  std::chrono::steady_clock::time_point first, last;
+  void add() {
+    last = std::chrono::steady_clock::now();
+    if (count++ == 0) first = last;
+  }
+  double rate(double listened_s) const {
+    const double span = std::chrono::duration<double>(last - first).count();
+    if (count >= 3 && span > 0) return static_cast<double>(count - 1) / span;
+    return static_cast<double>(count) / listened_s;
+  }
+};
+
+struct RoomSeen {
+  std::map<std::string, Stream> camera_frames;  // silhouettes per camera
+  std::map<std::string, Stream> tag_readings;   // readings per tag
+  Stream detection_sets;
+  std::size_t last_people = 0;
+  double last_latency_ms = 0.0;
+  std::set<std::string> expected_cameras;
+  bool described = false;  // a --room file names it
+};
+
+// Everything the readers saw, filled from the DDS listener threads.
+class Observations {
+ public:
+  void status(const pomnet::NodeStatus& s) {
+    std::lock_guard lock(mutex_);
+    auto& n = nodes_[s.node()];
+    n.status = s;
+    ++n.heartbeats;
+  }
+  void silhouette(const pomnet::Silhouette& s) {
+    std::lock_guard lock(mutex_);
+    rooms_[s.room()].camera_frames[s.camera()].add();
+  }
+  void uwb(const pomnet::UwbReading& r) {
+    std::lock_guard lock(mutex_);
+    rooms_[r.room()].tag_readings[r.tag()].add();
+  }
+  void detections(const pomnet::Detections& d) {
+    std::lock_guard lock(mutex_);
+    auto& room = rooms_[d.room()];
+    room.detection_sets.add();
+    room.last_people = d.detections().size();
+    room.last_latency_ms = static_cast<double>(d.latency_ns()) / 1e6;
+  }
+  void expect(const config::Room& room) {
+    std::lock_guard lock(mutex_);
+    auto& r = rooms_[room.id()];
+    r.described = true;
+    for (const auto& c : room.cameras()) r.expected_cameras.insert(c.id());
+  }
+  std::map<std::string, NodeSeen> nodes() const {
+    std::lock_guard lock(mutex_);
+    return nodes_;
+  }
+  std::map<std::string, RoomSeen> rooms() const {
+    std::lock_guard lock(mutex_);
+    return rooms_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, NodeSeen> nodes_;
+  std::map<std::string, RoomSeen> rooms_;
+};
+
+bool is_problem_counter(std::string_view name) {
+  for (std::string_view word : {"drop", "lost", "error", "fail", "overflow", "reject", "late", "skip"})
+    if (name.find(word) != std::string_view::npos) return true;
+  return false;
+}
+
+void print_node(const NodeSeen& n, std::int64_t now_ns, double stale_s) {
+  const auto& s = n.status;
+  const double age_s = static_cast<double>(now_ns - s.time_ns()) / 1e9;
+  std::printf("    %-32s %-14s host %-16s pid %-7d %-12s %7.1f Hz", s.node().c_str(), s.kind().c_str(),
+              s.host().c_str(), s.pid(), s.state().c_str(), s.rate_hz());
+  if (s.queue_depth() > 0) std::printf("  queue %u", s.queue_depth());
+  if (s.state() != "stopped" && age_s > stale_s) std::printf("  STALE (last heartbeat %.1f s ago)", age_s);
+  std::printf("\n");
+  std::string problems;
+  for (const auto& c : s.counters())
+    if (c.value() > 0 && is_problem_counter(c.name()))
+      problems += "  " + c.name() + "=" + std::to_string(c.value());
+  if (!problems.empty()) std::printf("      counters:%s\n", problems.c_str());
+  if (!s.errors().empty()) std::printf("      last error: %s\n", s.errors().back().c_str());
+}
+
+// Prints the report; returns the exit status.
+int report(const Observations& seen, double duration_s, double stale_s) {
+  const auto nodes = seen.nodes();
+  auto rooms = seen.rooms();
+  const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count();
+  std::map<std::string, std::vector<const NodeSeen*>> nodes_by_room;
+  for (const auto& [name, n] : nodes) nodes_by_room[n.status.room()].push_back(&n);
+  for (const auto& [room, list] : nodes_by_room)
+    if (!room.empty()) rooms[room];  // a room known only from heartbeats
+
+  std::printf("pomnet doctor: listened %.1f s; %zu node(s), %zu room(s)\n", duration_s, nodes.size(),
+              rooms.size());
+  bool any_missing = false;
+  bool anything = !nodes.empty();
+  for (const auto& [id, room] : rooms) {
+    std::printf("\nroom %s%s\n", id.c_str(), room.described ? "" : " (no room description given)");
+    std::printf("  nodes:\n");
+    const auto it = nodes_by_room.find(id);
+    if (it == nodes_by_room.end()) {
+      std::printf("    none\n");
+    } else {
+      for (const NodeSeen* n : it->second) print_node(*n, now_ns, stale_s);
+    }
+    std::printf("  cameras (silhouettes/s):");
+    if (room.camera_frames.empty()) std::printf(" none");
+    for (const auto& [cam, stream] : room.camera_frames) {
+      std::printf(" %s %.1f", cam.c_str(), stream.rate(duration_s));
+      if (room.described && !room.expected_cameras.count(cam)) std::printf(" (not in the room description)");
+      anything = true;
+    }
+    std::printf("\n");
+    std::vector<std::string> missing;
+    for (const auto& cam : room.expected_cameras)
+      if (!room.camera_frames.count(cam)) missing.push_back(cam);
+    if (!missing.empty()) {
+      any_missing = true;
+      std::printf("  MISSING cameras:");
+      for (const auto& cam : missing) std::printf(" %s", cam.c_str());
+      std::printf("\n");
+    }
+    std::printf("  uwb tags (readings/s):");
+    if (room.tag_readings.empty()) std::printf(" none");
+    for (const auto& [tag, stream] : room.tag_readings) {
+      std::printf(" %s %.1f", tag.c_str(), stream.rate(duration_s));
+      anything = true;
+    }
+    std::printf("\n");
+    if (room.detection_sets.count == 0) {
+      std::printf("  detections: none\n");
+    } else {
+      anything = true;
+      std::printf("  detections: %.1f sets/s, last set %zu people, latency %.1f ms\n",
+                  room.detection_sets.rate(duration_s), room.last_people, room.last_latency_ms);
+    }
+  }
+  const auto unscoped = nodes_by_room.find("");
+  if (unscoped != nodes_by_room.end()) {
+    std::printf("\nnodes serving no single room:\n");
+    for (const NodeSeen* n : unscoped->second) print_node(*n, now_ns, stale_s);
+  }
+  if (!anything) std::printf("\nnothing seen: check the profile and domain (same as the processes?)\n");
+  return anything && !any_missing ? 0 : 1;
+}
+
+double parse_seconds(std::string_view what, const char* text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(v >= lo && v <= hi))
+    throw std::invalid_argument(std::string(what) + " must be a number of seconds in [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "], got '" + text + "'");
+  return v;
+}
+
+}  // namespace
+
+int run_doctor(int argc, char** argv) {
+  Options opt;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string_view a = argv[i];
+      auto value = [&]() -> const char* {
+        if (i + 1 >= argc) throw std::invalid_argument(std::string(a) + " needs a value");
+        return argv[++i];
+      };
+      if (a == "-h" || a == "--help") {
+        std::printf(kHelp, dds::kParticipantOptionsHelp);
+        return 0;
+      } else if (a == "--duration") {
+        opt.duration_s = parse_seconds("--duration", value(), 0.5, 3600);
+      } else if (a == "--stale") {
+        opt.stale_s = parse_seconds("--stale", value(), 0.1, 3600);
+      } else if (a == "--room") {
+        opt.room_files.emplace_back(value());
+      } else if (a == "--log-level") {
+        opt.log_level = value();
+        if (!dds::parse_log_level(opt.log_level))
+          throw std::invalid_argument("--log-level: unknown level '" + opt.log_level + "'");
+      } else if (const int n = dds::parse_participant_option(argc, argv, i, opt.dds); n > 0) {
+        i += n - 1;
+      } else {
+        throw std::invalid_argument("unknown option '" + std::string(a) + "'");
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pomnet doctor: %s (see --help)\n", e.what());
+    return 2;
+  }
+  dds::init_logging("doctor", *dds::parse_log_level(opt.log_level));
+
+  Observations seen;
+  for (const auto& file : opt.room_files) {
+    auto room = config::load_room(file);
+    if (!room.ok()) {
+      std::fprintf(stderr, "pomnet doctor: room file %s: %s\n", file.c_str(), room.error().c_str());
+      return 3;
+    }
+    seen.expect(*room);
+  }
+
+  if (opt.dds.name.empty()) opt.dds.name = "pomnet-doctor-" + std::to_string(::getpid());
+  try {
+    dds::Participant participant(opt.dds);
+    const dds::ReaderOptions all_rooms{.partitions = dds::partitions_for_rooms({std::string(dds::kAllRooms)}),
+                                       .qos = {}};
+    // Heartbeats are published in the default partition; some nodes may
+    // publish them in their room's: listen in both.
+    dds::Reader<pomnet::NodeStatus> status(participant, {}, [&](const pomnet::NodeStatus& s) { seen.status(s); });
+    dds::Reader<pomnet::NodeStatus> room_status(participant, all_rooms,
+                                                [&](const pomnet::NodeStatus& s) { seen.status(s); });
+    dds::Reader<pomnet::Silhouette> silhouettes(participant, all_rooms,
+                                                [&](const pomnet::Silhouette& s) { seen.silhouette(s); });
+    dds::Reader<pomnet::UwbReading> uwb(participant, all_rooms, [&](const pomnet::UwbReading& r) { seen.uwb(r); });
+    dds::Reader<pomnet::Detections> detections(participant, all_rooms,
+                                               [&](const pomnet::Detections& d) { seen.detections(d); });
+    auto& stop = dds::ShutdownSignal::install();
+    const auto t0 = std::chrono::steady_clock::now();
+    stop.wait_for(std::chrono::milliseconds(static_cast<long>(opt.duration_s * 1000)));
+    const double listened =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return report(seen, std::max(listened, 0.001), opt.stale_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pomnet doctor: DDS setup failed: %s\n", e.what());
+    return 3;
+  }
 }
 
 }  // namespace pomnet::tools

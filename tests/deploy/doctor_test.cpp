@@ -1,0 +1,151 @@
+// `pomnet doctor` against a real pomnet-fusion-server and a test publisher
+// (camera "a" of the test room, UWB tag 7, a node heartbeat with a drop
+// counter), all over the loopback profile: the report lists the room, its
+// nodes, camera a's rate, tag 7, the detections rate, and camera b (in the
+// room description, never published) as missing.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "Silhouette.h"
+#include "UwbReading.h"
+#include "deploy_test_util.hpp"
+#include "pomnet/child_process.hpp"
+#include "pomnet/clock.hpp"
+#include "pomnet/config/room.hpp"
+#include "pomnet/dds/endpoint.hpp"
+#include "pomnet/dds/participant.hpp"
+#include "pomnet/dds/partition.hpp"
+#include "pomnet/dds/status_registry.hpp"
+#include "pomnet/dds/status_reporter.hpp"
+#include "pomnet/geometry.hpp"
+#include "pomnet/rle.hpp"
+
+namespace pomnet {
+namespace {
+
+using namespace std::chrono_literals;
+using deploy_test::temp_path;
+
+const std::string kRoomFile = POMNET_SOURCE_DIR "/tests/data/test-room.textproto";
+const std::string kProfile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
+
+std::vector<std::uint8_t> person_mask(const config::Room& room, int camera, Eigen::Vector2d at) {
+  const auto cam = geometry::CameraModel::from_config(room.cameras(camera));
+  const int w = cam->view_width(), h = cam->view_height();
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+  const PomRect r = geometry::person_rectangle(*cam, at);
+  for (int y = r.ymin; y <= r.ymax; ++y)
+    for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
+  return rle::encode_mask(mask.data(), w, h, w);
+}
+
+// 200..231: away from the tests/dds domains, since the doctor watches every room.
+int doctor_domain() { return 200 + static_cast<int>(::getpid() % 32); }
+
+TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
+  auto loaded = config::load_room(kRoomFile);
+  ASSERT_TRUE(loaded.ok()) << loaded.error();
+  const config::Room room = *loaded;
+  const int domain = doctor_domain();
+  const std::string server_log = temp_path("doctor-fusion.log"), doctor_log = temp_path("doctor.log");
+  ChildProcess server({POMNET_FUSION_SERVER, "--room", kRoomFile, "--profile", kProfile, "--domain",
+                       std::to_string(domain)},
+                      server_log);
+  ASSERT_TRUE(server.started());
+
+  dds::Participant participant(
+      dds::ParticipantOptions{.domain_id = domain, .profile_file = kProfile, .profile_name = {}, .name = "test"});
+  const std::vector<std::string> partition{dds::partition_for_room(room.id())};
+  dds::Writer<pomnet::Silhouette> silhouettes(participant, {.partitions = partition, .qos = {}});
+  dds::Writer<pomnet::UwbReading> uwb(participant, {.partitions = partition, .qos = {}});
+  dds::StatusRegistry registry("running");
+  registry.counter("dropped_test_reason").inc(3);
+  registry.counter("frames_out").inc(10);
+  dds::StatusReporter reporter(participant, registry,
+                               {.node = "edge-camera/" + room.id() + "/a",
+                                .kind = "edge-camera",
+                                .room = room.id(),
+                                .period = 500ms,
+                                .rate_counter = "frames_out",
+                                .partitions = {}});
+  reporter.start();
+  ASSERT_TRUE(silhouettes.wait_for_matched(1, 20s)) << server.log();
+
+  ChildProcess doctor({POMNET_TOOL, "doctor", "--duration", "4", "--room", kRoomFile, "--profile", kProfile,
+                       "--domain", std::to_string(domain)},
+                      doctor_log);
+  ASSERT_TRUE(doctor.started());
+  const Eigen::Vector2d alice(1.6, 2.4);
+  std::optional<int> code;
+  for (std::uint64_t f = 0; f < 400 && !(code = doctor.wait_for_exit(0ms)); ++f) {
+    const TimeNs t = SystemClock::instance().now_ns();
+    pomnet::Silhouette s;
+    s.room(room.id());
+    s.camera("a");
+    s.schema_version(1);
+    s.capture_time_ns(t);
+    s.frame_number(f);
+    s.width(static_cast<uint16_t>(room.cameras(0).view_width()));
+    s.height(static_cast<uint16_t>(room.cameras(0).view_height()));
+    s.mask(person_mask(room, 0, alice));
+    silhouettes.write(s);
+    if (f % 5 == 0) {
+      pomnet::UwbReading r;
+      r.room(room.id());
+      r.tag("7");
+      r.schema_version(1);
+      r.capture_time_ns(t);
+      r.x(alice.x());
+      r.y(alice.y());
+      r.z(1.0);
+      r.sigma(0.2);
+      uwb.write(r);
+    }
+    registry.counter("frames_out").inc();
+    std::this_thread::sleep_for(40ms);
+  }
+  if (!code) code = doctor.wait_for_exit(10s);
+  const std::string out = doctor.log();
+  ASSERT_TRUE(code.has_value()) << "doctor did not finish\n" << out;
+  EXPECT_EQ(*code, 1) << "camera b is missing\n" << out;
+
+  EXPECT_NE(out.find("room " + room.id()), std::string::npos) << out;
+  EXPECT_NE(out.find("MISSING cameras: b"), std::string::npos) << out;
+  EXPECT_NE(out.find("dropped_test_reason=3"), std::string::npos) << out;
+  EXPECT_NE(out.find("edge-camera/" + room.id() + "/a"), std::string::npos) << out;
+  EXPECT_NE(out.find("fusion-server"), std::string::npos) << out;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(silhouettes/s\): a ([0-9.]+))"))) << out;
+  EXPECT_NEAR(std::stod(m[1]), 25.0, 8.0) << out;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(readings/s\): 7 ([0-9.]+))"))) << out;
+  EXPECT_NEAR(std::stod(m[1]), 5.0, 2.5) << out;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(detections: ([0-9.]+) sets/s)"))) << out << server.log();
+  EXPECT_GT(std::stod(m[1]), 5.0) << out;
+
+  reporter.stop();
+  EXPECT_EQ(server.stop(3s).value_or(-1), 0) << server.log();
+  std::filesystem::remove(server_log);
+  std::filesystem::remove(doctor_log);
+}
+
+TEST(Doctor, BadArgumentsAreOneClearLine) {
+  const std::string log = temp_path("doctor-bad.log");
+  ChildProcess p({POMNET_TOOL, "doctor", "--duration", "soon"}, log);
+  EXPECT_EQ(p.wait_for_exit(10s).value_or(-1), 2);
+  EXPECT_NE(p.log().find("--duration"), std::string::npos) << p.log();
+  ChildProcess q({POMNET_TOOL, "doctor", "--room", "/nonexistent/room.textproto", "--duration", "1"}, log);
+  EXPECT_EQ(q.wait_for_exit(10s).value_or(-1), 3);
+  EXPECT_NE(q.log().find("/nonexistent/room.textproto"), std::string::npos) << q.log();
+  std::filesystem::remove(log);
+}
+
+}  // namespace
+}  // namespace pomnet

@@ -1,0 +1,143 @@
+// deploy_room_publisher: stands in for a room's edge processes in the
+// deployment tests. Publishes, for S seconds, a Silhouette of one person at
+// (x, y) for every camera of the room at 25 fps and a UwbReading of tag 7
+// there at 5 Hz, in the room's partition, with a NodeStatus heartbeat.
+//   deploy_room_publisher --room FILE --seconds S [--x X --y Y] [--cameras a,b] [DDS options]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "Silhouette.h"
+#include "UwbReading.h"
+#include "pomnet/clock.hpp"
+#include "pomnet/config/room.hpp"
+#include "pomnet/dds/endpoint.hpp"
+#include "pomnet/dds/participant.hpp"
+#include "pomnet/dds/partition.hpp"
+#include "pomnet/dds/shutdown.hpp"
+#include "pomnet/dds/status_registry.hpp"
+#include "pomnet/dds/status_reporter.hpp"
+#include "pomnet/geometry.hpp"
+#include "pomnet/rle.hpp"
+
+namespace pomnet {
+namespace {
+
+int run(int argc, char** argv) {
+  std::string room_file;
+  double seconds = 5, x = 1.6, y = 2.4;
+  std::set<std::string> only_cameras;
+  dds::ParticipantOptions dds_options;
+  dds_options.name = "deploy-room-publisher";
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string_view a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(std::string(a) + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--room") room_file = value();
+      else if (a == "--seconds") seconds = std::stod(value());
+      else if (a == "--x") x = std::stod(value());
+      else if (a == "--y") y = std::stod(value());
+      else if (a == "--cameras") {
+        std::stringstream s(value());
+        for (std::string c; std::getline(s, c, ',');) only_cameras.insert(c);
+      } else if (const int n = dds::parse_participant_option(argc, argv, i, dds_options); n > 0) i += n - 1;
+      else throw std::invalid_argument("unknown option " + std::string(a));
+    }
+    if (room_file.empty()) throw std::invalid_argument("--room is required");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "deploy_room_publisher: %s\n", e.what());
+    return 2;
+  }
+  auto loaded = config::load_room(room_file);
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "deploy_room_publisher: %s: %s\n", room_file.c_str(), loaded.error().c_str());
+    return 3;
+  }
+  const config::Room room = *loaded;
+  struct Cam {
+    std::string id;
+    int w, h;
+    std::vector<std::uint8_t> mask;
+  };
+  std::vector<Cam> cams;
+  for (int c = 0; c < room.cameras_size(); ++c) {
+    if (!only_cameras.empty() && !only_cameras.count(room.cameras(c).id())) continue;
+    const auto model = geometry::CameraModel::from_config(room.cameras(c));
+    const int w = model->view_width(), h = model->view_height();
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+    const PomRect r = geometry::person_rectangle(*model, Eigen::Vector2d(x, y));
+    for (int yy = r.ymin; yy <= r.ymax; ++yy)
+      for (int xx = r.xmin; xx <= r.xmax; ++xx) mask[static_cast<std::size_t>(yy) * w + xx] = 1;
+    cams.push_back({room.cameras(c).id(), w, h, rle::encode_mask(mask.data(), w, h, w)});
+  }
+
+  try {
+  dds::Participant participant(dds_options);
+  const std::vector<std::string> partition{dds::partition_for_room(room.id())};
+  dds::Writer<pomnet::Silhouette> silhouettes(participant, {.partitions = partition, .qos = {}});
+  dds::Writer<pomnet::UwbReading> uwb(participant, {.partitions = partition, .qos = {}});
+  dds::StatusRegistry registry("running");
+  auto& frames = registry.counter("frames_out");
+  dds::StatusReporter reporter(participant, registry,
+                               {.node = "deploy-room-publisher/" + room.id(),
+                                .kind = "edge-camera",
+                                .room = room.id(),
+                                .period = std::chrono::milliseconds(1000),
+                                .rate_counter = "frames_out",
+                                .partitions = {}});
+  reporter.start();
+  auto& stop = dds::ShutdownSignal::install();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  auto next = std::chrono::steady_clock::now();
+  for (std::uint64_t f = 0; std::chrono::steady_clock::now() < end && !stop.stop_requested(); ++f) {
+    const TimeNs t = SystemClock::instance().now_ns();
+    for (const auto& c : cams) {
+      pomnet::Silhouette s;
+      s.room(room.id());
+      s.camera(c.id);
+      s.schema_version(1);
+      s.capture_time_ns(t);
+      s.frame_number(f);
+      s.width(static_cast<uint16_t>(c.w));
+      s.height(static_cast<uint16_t>(c.h));
+      s.mask(c.mask);
+      silhouettes.write(s);
+    }
+    frames.inc();
+    if (f % 5 == 0) {
+      pomnet::UwbReading r;
+      r.room(room.id());
+      r.tag("7");
+      r.schema_version(1);
+      r.capture_time_ns(t);
+      r.x(x);
+      r.y(y);
+      r.z(1.0);
+      r.sigma(0.2);
+      uwb.write(r);
+    }
+    next += std::chrono::milliseconds(40);
+    std::this_thread::sleep_until(next);
+  }
+  reporter.stop();
+  std::printf("published %llu frames\n", static_cast<unsigned long long>(frames.value()));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "deploy_room_publisher: DDS: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace pomnet
+
+int main(int argc, char** argv) { return pomnet::run(argc, argv); }
