@@ -113,7 +113,8 @@ TEST(NetnsLan, UnicastProfileAcrossThreeHostsAndALinkCut) {
     peers += "<locator><udpv4><address>" + lan.address(h) + "</address></udpv4></locator>\n";
   profile = std::regex_replace(profile, std::regex(R"(<initialPeersList>[\s\S]*</initialPeersList>)"),
                                "<initialPeersList>\n" + peers + "</initialPeersList>");
-  profile = std::regex_replace(profile, std::regex(R"(\s*<transport_id>pomnet_shm</transport_id>)"), "");
+  profile = std::regex_replace(profile, std::regex(R"((<userTransports>[\s\S]*?)\s*<transport_id>pomnet_shm</transport_id>)"),
+                               "$1");
   const std::string profile_path = deploy_test::write_temp("netns-unicast.xml", profile);
   const std::string domain = "5";  // each namespace has its own ports
 
