@@ -35,6 +35,11 @@ struct Kernels {
   // ip[x0] = iq[x0] = 0, ip[x + 1] = ip[x] + p, same for iq.
   void (*sweep_run)(const double* delta, const double* factor, double* col, double* n, double* base,
                     double* basenb, const double* cb, double y, int x0, int x1, double* ip, double* iq);
+  // For j in [0, count), k = cells[j]: ratio[k] = the cell's log ratio
+  // (x0^2 - x1^2) * inv_2s2 with x1 = (D + I - 2J) / (A + I),
+  // x0 = (D + l (I - 2J)) / (A + l I), I = sum_n[j], J = sum_nb[j], l = lambda[k].
+  void (*log_ratios)(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,
+                     double A, double D, double inv_2s2, double* ratio);
   // out[k] = max(log(a[k]), floor) for k in [0, count).
   void (*log_floor)(const double* a, double* out, int count, double floor);
   // v[k] = exp(v[k]) for k in [0, count).

@@ -19,7 +19,7 @@ namespace pomnet::pom::detail {
 #ifdef POMNET_HAVE_SIMD_KERNELS
 namespace {
 
-#define POMNET_AVX512 __attribute__((target("avx512f,avx512dq")))
+#define POMNET_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl")))
 
 POMNET_AVX512 inline __mmask8 lanes(int remaining) {
   return remaining >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << remaining) - 1u);
@@ -143,6 +143,24 @@ POMNET_AVX512 void sweep_run_avx512(const double* delta, const double* factor, d
   }
 }
 
+POMNET_AVX512 void log_ratios_avx512(const int* cells, int count, const double* sum_n, const double* sum_nb,
+                                     const double* lambda, double A, double D, double inv_2s2, double* ratio) {
+  const __m512d av = _mm512_set1_pd(A);
+  const __m512d dv = _mm512_set1_pd(D);
+  const __m512d sv = _mm512_set1_pd(inv_2s2);
+  for (int j = 0; j < count; j += 8) {
+    const __mmask8 m = lanes(count - j);
+    const __m256i idx = _mm256_maskz_loadu_epi32(m, cells + j);
+    const __m512d i = _mm512_maskz_loadu_pd(m, sum_n + j);
+    const __m512d t = _mm512_fnmadd_pd(_mm512_set1_pd(2.0), _mm512_maskz_loadu_pd(m, sum_nb + j), i);
+    const __m512d l = _mm512_mask_i32gather_pd(_mm512_set1_pd(1.0), m, idx, lambda, 8);
+    const __m512d x1 = _mm512_div_pd(_mm512_add_pd(dv, t), _mm512_add_pd(av, i));
+    const __m512d x0 = _mm512_div_pd(_mm512_fmadd_pd(l, t, dv), _mm512_fmadd_pd(l, i, av));
+    const __m512d r = _mm512_mul_pd(_mm512_fmsub_pd(x0, x0, _mm512_mul_pd(x1, x1)), sv);
+    _mm512_mask_i32scatter_pd(ratio, m, idx, r, 8);
+  }
+}
+
 POMNET_AVX512 void log_floor_avx512(const double* a, double* out, int count, double floor) {
   const __m512d f = _mm512_set1_pd(floor);
   for (int k = 0; k < count; k += 8) {
@@ -162,9 +180,10 @@ POMNET_AVX512 void exp_in_place_avx512(double* v, int count) {
 }  // namespace
 
 const Kernels* simd_kernels() {
-  static const Kernels kernels{&fill_segments_avx512, &sweep_run_avx512, &log_floor_avx512,
+  static const Kernels kernels{&fill_segments_avx512, &sweep_run_avx512, &log_ratios_avx512, &log_floor_avx512,
                                &exp_in_place_avx512};
-  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                                __builtin_cpu_supports("avx512vl");
   return supported ? &kernels : nullptr;
 }
 

@@ -37,6 +37,19 @@ void sweep_run_scalar(const double* delta, const double* /*factor*/, double* col
   }
 }
 
+void log_ratios_scalar(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,
+                       double A, double D, double inv_2s2, double* ratio) {
+  for (int j = 0; j < count; ++j) {
+    const int k = cells[j];
+    const double i = sum_n[j];
+    const double t = i - 2 * sum_nb[j];
+    const double l = lambda[k];
+    const double x1 = (D + t) / (A + i);
+    const double x0 = (D + l * t) / (A + l * i);
+    ratio[k] = (x0 * x0 - x1 * x1) * inv_2s2;
+  }
+}
+
 void log_floor_scalar(const double* a, double* out, int count, double floor) {
   for (int k = 0; k < count; ++k) out[k] = std::max(std::log(a[k]), floor);
 }
@@ -48,7 +61,7 @@ void exp_in_place_scalar(double* v, int count) {
 }  // namespace
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&fill_segments_scalar, &sweep_run_scalar, &log_floor_scalar,
+  static const Kernels kernels{&fill_segments_scalar, &sweep_run_scalar, &log_ratios_scalar, &log_floor_scalar,
                                &exp_in_place_scalar};
   return kernels;
 }

@@ -228,7 +228,7 @@ class FastSolver final : public Solver {
     const int h = geometry_.view_height;
     const auto g_cells = static_cast<std::size_t>(geometry_.nb_cells);
     log_a_.resize(g_cells);
-    active_.resize(g_cells);
+    lambda_.resize(g_cells);
     cams_.resize(static_cast<std::size_t>(geometry_.nb_cameras()));
     // Columns are padded so vector kernels may read a little past W + 1.
     const auto cols = static_cast<std::size_t>(w) + 16;
@@ -252,8 +252,15 @@ class FastSolver final : public Solver {
         if (ev.empty()) continue;
         Row row;
         row.y = y;
+        // Closing events first, then opening ones.
         row.ev0 = static_cast<int>(cam.events.size());
-        cam.events.insert(cam.events.end(), ev.begin(), ev.end());
+        for (const Event& e : ev) {
+          if (e.sign > 0) cam.events.push_back(e);
+        }
+        row.ev_open = static_cast<int>(cam.events.size());
+        for (const Event& e : ev) {
+          if (e.sign < 0) cam.events.push_back(e);
+        }
         row.ev1 = static_cast<int>(cam.events.size());
         // The union of the event rectangles' columns, as maximal runs.
         std::fill(cover.begin(), cover.end(), 0);
@@ -330,7 +337,8 @@ class FastSolver final : public Solver {
   using Seg = detail::Segment;
   struct Row {
     int y = 0;
-    int ev0 = 0, ev1 = 0;    // events
+    int ev0 = 0, ev1 = 0;    // events: closing ones in [ev0, ev_open), opening ones after
+    int ev_open = 0;
     int run0 = 0, run1 = 0;  // runs
     int seg0 = 0, seg1 = 0;  // segments
   };
@@ -379,7 +387,12 @@ class FastSolver final : public Solver {
 
   void begin_iteration(std::span<const double> absence) override {
     kernels_->log_floor(absence.data(), log_a_.data(), static_cast<int>(absence.size()), -700.0);
-    for (std::size_t k = 0; k < absence.size(); ++k) active_[k] = absence[k] <= params_.proba_ignored;
+    // The log each cell puts in the synthetic images (0 when left out), and
+    // lambda = 1 - 1 / a of step 3.
+    for (std::size_t k = 0; k < absence.size(); ++k) {
+      if (!(absence[k] <= params_.proba_ignored)) log_a_[k] = 0;
+      lambda_[k] = 1 - 1 / absence[k];
+    }
   }
 
   void exp_in_place(std::span<double> v) override { kernels_->exp_in_place(v.data(), static_cast<int>(v.size())); }
@@ -407,7 +420,6 @@ class FastSolver final : public Solver {
     double* sum_n = cam.sum_n.data();
     double* sum_nb = cam.sum_nb.data();
     const double* log_a = log_a_.data();
-    const std::uint8_t* active = active_.data();
     // Each segment's change of col this iteration (static geometry, this
     // iteration's logs), and its exponential, all at once.
     {
@@ -418,9 +430,7 @@ class FastSolver final : public Solver {
         int b = row.seg0 < row.seg1 ? 2 * row.ev0 : 0;
         for (int i = row.seg0; i < row.seg1; ++i) {
           const Seg& sg = cam.segs[static_cast<std::size_t>(i)];
-          for (; b < sg.b1; ++b) {
-            if (active[breaks[b].k]) v += breaks[b].sign * log_a[breaks[b].k];
-          }
+          for (; b < sg.b1; ++b) v += breaks[b].sign * log_a[breaks[b].k];
           sd[i] = v;
         }
       }
@@ -443,17 +453,15 @@ class FastSolver final : public Solver {
       }
       // ... and each rectangle reads its sums in O(1): a closing one adds
       // P_{ymax+1} - 0 over its columns, an opening one starts at -P_{ymin}.
-      for (int i = row.ev0; i < row.ev1; ++i) {
+      for (int i = row.ev0; i < row.ev_open; ++i) {
         const Event& e = events[i];
-        const double sn = ip[e.x1] - ip[e.x0];
-        const double snb = iq[e.x1] - iq[e.x0];
-        if (e.sign > 0) {
-          sum_n[e.j] += sn;
-          sum_nb[e.j] += snb;
-        } else {
-          sum_n[e.j] = -sn;
-          sum_nb[e.j] = -snb;
-        }
+        sum_n[e.j] += ip[e.x1] - ip[e.x0];
+        sum_nb[e.j] += iq[e.x1] - iq[e.x0];
+      }
+      for (int i = row.ev_open; i < row.ev1; ++i) {
+        const Event& e = events[i];
+        sum_n[e.j] = ip[e.x0] - ip[e.x1];
+        sum_nb[e.j] = iq[e.x0] - iq[e.x1];
       }
     }
     // Whole-image sums: the column prefixes at y = H.
@@ -467,16 +475,15 @@ class FastSolver final : public Solver {
     const double area = static_cast<double>(w) * h * (1 + params_.unexplained) - s;
     const double diff = area + (2 * snb - cam.ones);
     const double inv_2s2 = 1 / (2 * params_.sigma2);
-    for (std::size_t j = 0; j < cam.cells.size(); ++j) {
-      const auto k = static_cast<std::size_t>(cam.cells[j]);
-      ratio[k] = cell_log_ratio(area, diff, cam.sum_n[j], cam.sum_nb[j], absence[k], inv_2s2);
-    }
+    (void)absence;  // lambda_ holds what step 3 needs of it
+    kern.log_ratios(cam.cells.data(), static_cast<int>(cam.cells.size()), sum_n, sum_nb, lambda_.data(), area, diff,
+                    inv_2s2, ratio.data());
   }
 
   const detail::Kernels* kernels_ = nullptr;
   bool simd_ = false;
-  std::vector<double> log_a_;
-  std::vector<std::uint8_t> active_;
+  std::vector<double> log_a_;   // per iteration: log a_k, 0 for cells above proba_ignored
+  std::vector<double> lambda_;  // per iteration: 1 - 1 / a_k
   std::vector<Camera> cams_;
 };
 
