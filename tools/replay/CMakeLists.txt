@@ -1,2 +1,3 @@
 add_library(pomnet_tool_replay STATIC replay_command.cpp)
-target_link_libraries(pomnet_tool_replay PUBLIC pomnet_tool_headers PRIVATE pomnet_warnings)
+target_link_libraries(pomnet_tool_replay PUBLIC pomnet_tool_headers
+  PRIVATE pomnet_record_common pomnet_warnings)

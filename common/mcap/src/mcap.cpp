@@ -235,20 +235,27 @@ Status FileSink::open(const std::string& path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) return Status::error("cannot create " + path + ": " + std::strerror(errno));
   path_ = path;
+  size_ = 0;
   return {};
 }
 
 Status FileSink::write(const std::uint8_t* data, std::size_t size) {
   if (fd_ < 0) return Status::error("write to a closed file " + path_);
+  const std::size_t total = size;
   while (size > 0) {
     const ssize_t n = ::write(fd_, data, size);
     if (n < 0) {
       if (errno == EINTR) continue;
-      return Status::error("write to " + path_ + " failed: " + std::strerror(errno));
+      const int err = errno;
+      // Drop the partial record so that the file ends on a whole one (the
+      // writer then ends it with DataEnd and summary, into the freed space).
+      if (::ftruncate(fd_, static_cast<off_t>(size_)) == 0) ::lseek(fd_, static_cast<off_t>(size_), SEEK_SET);
+      return Status::error("write to " + path_ + " failed: " + std::strerror(err));
     }
     data += n;
     size -= static_cast<std::size_t>(n);
   }
+  size_ += total;
   return {};
 }
 

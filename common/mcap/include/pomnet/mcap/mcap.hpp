@@ -134,9 +134,9 @@ class BufferSink final : public Sink {
   std::vector<std::uint8_t> data_;
 };
 
-// A file, written with write(2) so that errors (ENOSPC) are seen at once;
-// flush() is called after each chunk, so a killed writer leaves every
-// complete chunk on disk.
+// A file, written with write(2) so that errors (ENOSPC) are seen at once and
+// a killed writer leaves every complete chunk on disk. A failed write is cut
+// back (ftruncate) to the end of the last whole write.
 class FileSink final : public Sink {
  public:
   FileSink() = default;
@@ -152,6 +152,7 @@ class FileSink final : public Sink {
  private:
   int fd_ = -1;
   std::string path_;
+  std::uint64_t size_ = 0;  // bytes of whole writes so far
 };
 
 struct WriterOptions {
