@@ -4,7 +4,10 @@
 // (the room's edge processes) in a second, `pomnet doctor` in a third; all
 // with profile (b), lan-unicast.xml, peers rewritten to the test addresses
 // and shared memory removed (namespaces share /dev/shm, so Fast DDS would
-// otherwise bypass the network). Checked: the doctor in its own namespace
+// otherwise bypass the network). The same with profile (a),
+// lan-multicast.xml, over the bridge, and (c), discovery-server clients with
+// the primary server on the fusion host and the backup on the sink host.
+// Checked: the doctor in its own namespace
 // sees the silhouettes of both cameras, tag 7 and the server's detections.
 // Then the publisher's link goes down: the room's silhouettes stop at the
 // doctor; back up, they return.
@@ -14,10 +17,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <tuple>
 #include <utility>
 #include <regex>
@@ -36,6 +41,7 @@ using deploy_test::temp_path;
 
 const std::string kRoomFile = POMNET_SOURCE_DIR "/tests/data/test-room.textproto";
 constexpr const char* kIp = "/usr/sbin/ip";
+constexpr const char* kDiscoveryServer = "/usr/bin/fast-discovery-server";
 
 int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
 
@@ -60,7 +66,8 @@ class Lan {
             sh(std::string(kIp) + " link set " + b + " netns " + ns("sw")) == 0 &&
             sh(ip_in("sw") + " link set " + b + " master br0 up") == 0 &&
             sh(ip_in(h) + " addr add " + addresses_[h] + "/24 dev " + v) == 0 &&
-            sh(ip_in(h) + " link set " + v + " up") == 0 && sh(ip_in(h) + " link set lo up") == 0;
+            sh(ip_in(h) + " link set " + v + " up") == 0 && sh(ip_in(h) + " link set lo up") == 0 &&
+            sh(ip_in(h) + " route add 224.0.0.0/4 dev " + v) == 0;
     }
   }
   ~Lan() {
@@ -97,7 +104,9 @@ double rate_of(const std::string& out, const std::string& pattern) {
   return std::stod(m[1]);
 }
 
-TEST(NetnsLan, UnicastProfileAcrossThreeHostsAndALinkCut) {
+class NetnsLan : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NetnsLan, RoomAcrossThreeHostsSurvivesALinkCut) {
   if (::geteuid() != 0 || !std::filesystem::exists(kIp)) GTEST_SKIP() << "needs root and iproute2 (ip netns)";
   {
     const std::string probe = "pomnet-probe-" + std::to_string(::getpid());
@@ -107,15 +116,31 @@ TEST(NetnsLan, UnicastProfileAcrossThreeHostsAndALinkCut) {
   Lan lan({"fusion", "edge", "sink"});
   ASSERT_TRUE(lan.ok()) << "could not build the test network";
 
-  std::string profile = deploy_test::read_text(POMNET_SOURCE_DIR "/deploy/profiles/lan-unicast.xml");
-  std::string peers;
-  for (const char* h : {"fusion", "edge", "sink"})
-    peers += "<locator><udpv4><address>" + lan.address(h) + "</address></udpv4></locator>\n";
-  profile = std::regex_replace(profile, std::regex(R"(<initialPeersList>[\s\S]*</initialPeersList>)"),
-                               "<initialPeersList>\n" + peers + "</initialPeersList>");
-  profile = std::regex_replace(profile, std::regex(R"((<userTransports>[\s\S]*?)\s*<transport_id>pomnet_shm</transport_id>)"),
-                               "$1");
-  const std::string profile_path = deploy_test::write_temp("netns-unicast.xml", profile);
+  const std::string which = GetParam();
+  std::string profile = deploy_test::read_text(POMNET_SOURCE_DIR "/deploy/profiles/" + which);
+  if (which == "lan-unicast.xml") {
+    std::string peers;
+    for (const char* h : {"fusion", "edge", "sink"})
+      peers += "<locator><udpv4><address>" + lan.address(h) + "</address></udpv4></locator>\n";
+    profile = std::regex_replace(profile, std::regex(R"(<initialPeersList>[\s\S]*</initialPeersList>)"),
+                                 "<initialPeersList>\n" + peers + "</initialPeersList>");
+  }
+  // Discovery servers: the primary on the fusion host, the backup on the sink host.
+  profile = std::regex_replace(profile, std::regex(R"(192\.168\.10\.10)"), lan.address("fusion"));
+  profile = std::regex_replace(profile, std::regex(R"(192\.168\.10\.11)"), lan.address("sink"));
+  profile = std::regex_replace(
+      profile, std::regex(R"((<userTransports>[\s\S]*?)\s*<transport_id>pomnet_shm</transport_id>)"), "$1");
+  const std::string profile_path = deploy_test::write_temp("netns-" + which, profile);
+  std::unique_ptr<ChildProcess> ds0, ds1;
+  if (which == "lan-discovery-server-client.xml") {
+    if (!std::filesystem::exists(kDiscoveryServer)) GTEST_SKIP() << kDiscoveryServer << " not installed";
+    ds0 = std::make_unique<ChildProcess>(
+        lan.in("fusion", {kDiscoveryServer, "-i", "0", "-l", lan.address("fusion"), "-p", "11811"}),
+        temp_path("netns-ds0.log"));
+    ds1 = std::make_unique<ChildProcess>(
+        lan.in("sink", {kDiscoveryServer, "-i", "1", "-l", lan.address("sink"), "-p", "11812"}),
+        temp_path("netns-ds1.log"));
+  }
   const std::string domain = "5";  // each namespace has its own ports
 
   ChildProcess server(lan.in("fusion", {POMNET_FUSION_SERVER, "--room", kRoomFile, "--profile", profile_path,
@@ -164,6 +189,14 @@ TEST(NetnsLan, UnicastProfileAcrossThreeHostsAndALinkCut) {
   EXPECT_EQ(server.stop(3s).value_or(-1), 0) << server.log();
   std::filesystem::remove(profile_path);
 }
+
+INSTANTIATE_TEST_SUITE_P(Profiles, NetnsLan,
+                         ::testing::Values("lan-multicast.xml", "lan-unicast.xml", "lan-discovery-server-client.xml"),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string name = param_info.param.substr(0, param_info.param.find('.'));
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace pomnet
