@@ -1,2 +1,13 @@
 # record/replay tests
 pomnet_test(NAME mcap_test SOURCES mcap_test.cpp DEPS pomnet::mcap)
+
+# The real pomnet record/info executables over DDS.
+pomnet_test(NAME record_dds_test SOURCES record_dds_test.cpp DEPS pomnet_record_common)
+target_compile_definitions(record_dds_test PRIVATE POMNET_EXE="$<TARGET_FILE:pomnet>")
+add_dependencies(record_dds_test pomnet)
+
+# The independent reader: npm's @mcap/* and @foxglove/omgidl-* on our file.
+add_test(NAME record_node_reader
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/node_reader_test.sh $<TARGET_FILE:record_dds_test>
+    ${CMAKE_CURRENT_BINARY_DIR}/node_reader ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(record_node_reader PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

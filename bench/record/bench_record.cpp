@@ -1,0 +1,153 @@
+// bench_record: sustained MCAP recording rate and replay timing accuracy.
+//
+// 1. Writer throughput: synthetic silhouettes (100 cameras, realistic RLE mask
+//    sizes) serialized to CDR with the generated PubSubType, as `pomnet
+//    record` does, and written through pomnet::mcap into a file, per
+//    compression. Prints messages/s and MB/s (CDR payload bytes).
+// 2. Replay schedule accuracy: 2,500 silhouettes/s for a few seconds
+//    published over DDS (loopback profile, one in-process reader) with the
+//    absolute-deadline sleeps of `pomnet replay`; prints p50/p99/max of the
+//    publish-time error against the schedule.
+//
+// usage: bench_record [--messages N] [--seconds S] [--dir DIR]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pomnet/dds/endpoint.hpp"
+#include "pomnet/dds/participant.hpp"
+#include "pomnet/dds/partition.hpp"
+#include "pomnet/mcap/mcap.hpp"
+#include "pomnet/record/record_common.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<pomnet::Silhouette> make_silhouettes(int cameras) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> len(300, 3000);  // RLE masks of a 640x480 view with a few people
+  std::vector<pomnet::Silhouette> v;
+  for (int c = 0; c < cameras; ++c) {
+    pomnet::Silhouette s;
+    s.room("room" + std::to_string(c / 4));
+    s.camera("cam" + std::to_string(c % 4));
+    s.schema_version(1);
+    s.width(640);
+    s.height(480);
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(len(rng)));
+    for (auto& b : mask) b = static_cast<std::uint8_t>(rng() % 64);  // run lengths: compressible-ish
+    s.mask(mask);
+    v.push_back(std::move(s));
+  }
+  return v;
+}
+
+void bench_writer(int n, const std::string& dir) {
+  auto sils = make_silhouettes(100);
+  for (auto c : {pomnet::mcap::Compression::kNone, pomnet::mcap::Compression::kLz4, pomnet::mcap::Compression::kZstd}) {
+    const std::string path = dir + "/bench_record_" + std::string(c == pomnet::mcap::Compression::kNone ? "none" : pomnet::mcap::compression_name(c)) + ".mcap";
+    pomnet::mcap::FileSink sink;
+    if (auto s = sink.open(path); !s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message.c_str());
+      return;
+    }
+    pomnet::mcap::WriterOptions wo;
+    wo.compression = c;
+    pomnet::mcap::Writer w(sink, wo);
+    const auto sid = w.add_schema(pomnet::mcap::Schema{0, "pomnet::Silhouette", "omgidl",
+                                                       std::string(pomnet::record::idl_schema("pomnet::Silhouette"))});
+    std::vector<std::uint16_t> ch;
+    for (int r = 0; r < 25; ++r)
+      ch.push_back(w.add_channel(pomnet::mcap::Channel{0, sid, "pomnet/silhouettes", "cdr", {{"room", "room" + std::to_string(r)}}}));
+    std::uint64_t bytes = 0;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < n; ++i) {
+      auto& s = sils[static_cast<std::size_t>(i % 100)];
+      s.frame_number(static_cast<std::uint64_t>(i / 100));
+      s.capture_time_ns(1'700'000'000'000'000'000LL + (i / 100) * 40'000'000LL);
+      const std::string cdr = pomnet::record::to_cdr(s);
+      bytes += cdr.size();
+      const auto t = static_cast<std::uint64_t>(s.capture_time_ns());
+      if (auto st = w.write(ch[static_cast<std::size_t>((i % 100) / 4)], static_cast<std::uint32_t>(i), t + 1000, t,
+                            reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size());
+          !st.ok()) {
+        std::fprintf(stderr, "%s\n", st.message.c_str());
+        return;
+      }
+    }
+    if (auto st = w.close(); !st.ok()) std::fprintf(stderr, "%s\n", st.message.c_str());
+    (void)sink.close();
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const auto size = std::filesystem::file_size(path);
+    std::printf("writer %-5s: %d silhouettes (avg %.0f B CDR) in %.3f s: %.0f msg/s, %.1f MB/s payload; file %.1f MB (%.0f%%)\n",
+                c == pomnet::mcap::Compression::kNone ? "none" : std::string(pomnet::mcap::compression_name(c)).c_str(),
+                n, static_cast<double>(bytes) / n, s, n / s, bytes / s / 1e6, size / 1e6, 100.0 * size / bytes);
+    std::filesystem::remove(path);
+  }
+}
+
+void bench_replay_schedule(double seconds) {
+  pomnet::dds::ParticipantOptions po;
+  po.domain_id = 211;
+  po.profile_file = std::string(POMNET_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
+  pomnet::dds::Participant participant(po);
+  pomnet::dds::WriterOptions wo;
+  wo.partitions = {pomnet::dds::partition_for_room("room0")};
+  pomnet::dds::Writer<pomnet::Silhouette> writer(participant, wo);
+  pomnet::dds::ReaderOptions ro;
+  ro.partitions = pomnet::dds::partitions_for_rooms({"*"});
+  pomnet::dds::Reader<pomnet::Silhouette> reader(participant, ro, [](const pomnet::Silhouette&) {});
+  writer.wait_for_matched(1, std::chrono::seconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto sils = make_silhouettes(100);
+  // The recorded schedule: 100 cameras at 25 fps, each camera's frame a
+  // little jittered, as log times would be.
+  std::vector<std::int64_t> schedule_ns;
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> jitter(0, 4'000'000);
+  const int frames = static_cast<int>(seconds * 25);
+  for (int f = 0; f < frames; ++f)
+    for (int c = 0; c < 100; ++c) schedule_ns.push_back(f * 40'000'000LL + jitter(rng));
+  std::sort(schedule_ns.begin(), schedule_ns.end());
+  std::vector<std::string> cdr;
+  for (const auto& s : sils) cdr.push_back(pomnet::record::to_cdr(s));
+  std::vector<double> late_ms;
+  late_ms.reserve(schedule_ns.size());
+  const auto t0 = Clock::now();
+  for (std::size_t i = 0; i < schedule_ns.size(); ++i) {
+    const auto deadline = t0 + std::chrono::nanoseconds(schedule_ns[i]);
+    std::this_thread::sleep_until(deadline);
+    late_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - deadline).count());
+    pomnet::Silhouette s;
+    pomnet::record::from_cdr(cdr[i % 100], s);  // as replay does: decode, then write
+    writer.write(s);
+  }
+  std::sort(late_ms.begin(), late_ms.end());
+  std::printf("replay schedule: %zu silhouettes over %.1f s (2500/s) via DDS: publish error p50 %.3f ms, p99 %.3f ms, "
+              "max %.3f ms; reader got %llu\n",
+              late_ms.size(), seconds, late_ms[late_ms.size() / 2], late_ms[late_ms.size() * 99 / 100], late_ms.back(),
+              static_cast<unsigned long long>(reader.received()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int n = 200'000;
+  double seconds = 4;
+  std::string dir = std::filesystem::temp_directory_path().string();
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--messages")) n = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--dir")) dir = argv[i + 1];
+  }
+  bench_writer(n, dir);
+  bench_replay_schedule(seconds);
+  return 0;
+}
