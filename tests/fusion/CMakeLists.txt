@@ -5,3 +5,10 @@ pomnet_test(NAME test_fusion_server SOURCES fusion_server_test.cpp
 target_compile_definitions(test_fusion_server PRIVATE
   POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>")
 add_dependencies(test_fusion_server pomnet-fusion-server)
+
+pomnet_test(NAME test_fusion_live SOURCES fusion_live_test.cpp DEPS pomnet::dds pomnet::idl)
+target_compile_definitions(test_fusion_live PRIVATE
+  POMNET_EXE="$<TARGET_FILE:pomnet>"
+  POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>"
+  POMNET_EDGE_CAMERA="$<TARGET_FILE:pomnet-edge-camera>")
+add_dependencies(test_fusion_live pomnet pomnet-fusion-server pomnet-edge-camera)
