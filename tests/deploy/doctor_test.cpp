@@ -79,7 +79,7 @@ TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
   reporter.start();
   ASSERT_TRUE(silhouettes.wait_for_matched(1, 20s)) << server.log();
 
-  ChildProcess doctor({POMNET_TOOL, "doctor", "--duration", "4", "--room", kRoomFile, "--profile", kProfile,
+  ChildProcess doctor({POMNET_TOOL, "doctor", "--duration", "4", "--participants", "--room", kRoomFile, "--profile", kProfile,
                        "--domain", std::to_string(domain)},
                       doctor_log);
   ASSERT_TRUE(doctor.started());
@@ -122,6 +122,10 @@ TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
   EXPECT_NE(out.find("dropped_test_reason=3"), std::string::npos) << out;
   EXPECT_NE(out.find("edge-camera/" + room.id() + "/a"), std::string::npos) << out;
   EXPECT_NE(out.find("fusion-server"), std::string::npos) << out;
+  // --participants: what discovery found, with the topics and partitions written.
+  EXPECT_NE(out.find("DDS participants discovered:"), std::string::npos) << out;
+  EXPECT_NE(out.find("writes pomnet/silhouettes [pomnet.room." + room.id() + "]"), std::string::npos) << out;
+  EXPECT_NE(out.find("writes pomnet/detections [pomnet.room." + room.id() + "]"), std::string::npos) << out;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(silhouettes/s\): a ([0-9.]+))"))) << out;
   EXPECT_NEAR(std::stod(m[1]), 25.0, 8.0) << out;

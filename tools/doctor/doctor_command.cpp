@@ -19,6 +19,11 @@
 #include <string_view>
 #include <vector>
 
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <sstream>
+
 #include "pomnet/config/room.hpp"
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/logging.hpp"
@@ -48,6 +53,9 @@ constexpr const char* kHelp =
     "  --room FILE           room description (protobuf text) whose cameras are\n"
     "                        expected; repeat for more rooms. The room is listed\n"
     "                        even when nothing of it is seen.\n"
+    "  --participants        also list every DDS participant discovery found (also\n"
+    "                        those that send no heartbeat, e.g. other DDS vendors)\n"
+    "                        and the topics and partitions each one writes\n"
     "  --stale S             a heartbeat older than S seconds is marked STALE\n"
     "                        (default 3)\n"
     "  --log-level L         trace, debug, info, warn, error, off (default warn)\n"
@@ -66,6 +74,7 @@ struct Options {
   double stale_s = 3.0;
   std::vector<std::string> room_files;
   std::string log_level = "warn";
+  bool participants = false;
   dds::ParticipantOptions dds;
 };
 
@@ -144,6 +153,62 @@ class Observations {
   std::map<std::string, NodeSeen> nodes_;
   std::map<std::string, RoomSeen> rooms_;
 };
+
+// DDS participants and their writers as discovery reports them: also the
+// ones that send no heartbeat (other vendors, foreign tools).
+class DiscoveryWatch : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  struct Seen {
+    std::string name;
+    bool alive = true;
+    std::set<std::string> writes;  // "topic [partition,...]"
+  };
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    std::lock_guard lock(mutex_);
+    auto& p = seen_[key(info.info.m_guid.guidPrefix)];
+    p.name = info.info.m_participantName.to_string();
+    p.alive = !(info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT);
+  }
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+    if (info.status != S::DISCOVERED_WRITER) return;
+    std::string what = info.info.topicName().to_string();
+    const auto names = info.info.m_qos.m_partition.names();
+    if (!names.empty()) {
+      what += " [";
+      for (std::size_t i = 0; i < names.size(); ++i) what += (i ? "," : "") + names[i];
+      what += "]";
+    }
+    std::lock_guard lock(mutex_);
+    seen_[key(info.info.guid().guidPrefix)].writes.insert(what);
+  }
+  std::map<std::string, Seen> seen() const {
+    std::lock_guard lock(mutex_);
+    return seen_;
+  }
+
+ private:
+  static std::string key(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+    std::ostringstream s;
+    s << prefix;
+    return s.str();
+  }
+  mutable std::mutex mutex_;
+  std::map<std::string, Seen> seen_;
+};
+
+void print_participants(const DiscoveryWatch& watch) {
+  const auto seen = watch.seen();
+  std::printf("\nDDS participants discovered: %zu\n", seen.size());
+  for (const auto& [guid, p] : seen) {
+    std::printf("  %-28s %s%s\n", p.name.empty() ? "(unnamed)" : p.name.c_str(), guid.c_str(),
+                p.alive ? "" : "  (gone)");
+    for (const auto& w : p.writes) std::printf("      writes %s\n", w.c_str());
+  }
+}
 
 bool is_problem_counter(std::string_view name) {
   for (std::string_view word : {"drop", "lost", "error", "fail", "overflow", "reject", "late", "skip"})
@@ -260,6 +325,8 @@ int run_doctor(int argc, char** argv) {
         opt.duration_s = parse_seconds("--duration", value(), 0.5, 3600);
       } else if (a == "--stale") {
         opt.stale_s = parse_seconds("--stale", value(), 0.1, 3600);
+      } else if (a == "--participants") {
+        opt.participants = true;
       } else if (a == "--room") {
         opt.room_files.emplace_back(value());
       } else if (a == "--log-level") {
@@ -290,7 +357,9 @@ int run_doctor(int argc, char** argv) {
 
   if (opt.dds.name.empty()) opt.dds.name = "pomnet-doctor-" + std::to_string(::getpid());
   try {
+    DiscoveryWatch watch;  // outlives the participant
     dds::Participant participant(opt.dds);
+    participant.get().set_listener(&watch, eprosima::fastdds::dds::StatusMask::none());
     const dds::ReaderOptions all_rooms{.partitions = dds::partitions_for_rooms({std::string(dds::kAllRooms)}),
                                        .qos = {}};
     // Heartbeats are published in the default partition; some nodes may
@@ -308,7 +377,10 @@ int run_doctor(int argc, char** argv) {
     stop.wait_for(std::chrono::milliseconds(static_cast<long>(opt.duration_s * 1000)));
     const double listened =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return report(seen, std::max(listened, 0.001), opt.stale_s);
+    const int code = report(seen, std::max(listened, 0.001), opt.stale_s);
+    if (opt.participants) print_participants(watch);
+    participant.get().set_listener(nullptr);
+    return code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pomnet doctor: DDS setup failed: %s\n", e.what());
     return 3;
