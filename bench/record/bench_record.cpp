@@ -1,7 +1,7 @@
 // bench_record: sustained MCAP recording rate and replay timing accuracy.
 //
-// 1. Writer throughput: synthetic silhouettes (100 cameras, realistic RLE mask
-//    sizes) serialized to CDR with the generated PubSubType, as `pomnet
+// 1. Writer throughput: synthetic silhouettes (100 cameras, RLE-sized masks of
+//    300..3000 random bytes < 64, 20,000 distinct) serialized to CDR with the generated PubSubType, as `pomnet
 //    record` does, and written through pomnet::mcap into a file, per
 //    compression. Prints messages/s and MB/s (CDR payload bytes).
 // 2. Replay schedule accuracy: 2,500 silhouettes/s for a few seconds
@@ -51,6 +51,13 @@ std::vector<pomnet::Silhouette> make_silhouettes(int cameras) {
 
 void bench_writer(int n, const std::string& dir) {
   auto sils = make_silhouettes(100);
+  // Distinct masks (30 MB), so that compression sees no repeats within a chunk.
+  std::mt19937 rng(11);
+  std::vector<std::vector<std::uint8_t>> masks(20000);
+  for (auto& m : masks) {
+    m.resize(300 + rng() % 2700);
+    for (auto& b : m) b = static_cast<std::uint8_t>(rng() % 64);
+  }
   for (auto c : {pomnet::mcap::Compression::kNone, pomnet::mcap::Compression::kLz4, pomnet::mcap::Compression::kZstd}) {
     const std::string path = dir + "/bench_record_" + std::string(c == pomnet::mcap::Compression::kNone ? "none" : pomnet::mcap::compression_name(c)) + ".mcap";
     pomnet::mcap::FileSink sink;
@@ -71,6 +78,7 @@ void bench_writer(int n, const std::string& dir) {
     for (int i = 0; i < n; ++i) {
       auto& s = sils[static_cast<std::size_t>(i % 100)];
       s.frame_number(static_cast<std::uint64_t>(i / 100));
+      s.mask(masks[static_cast<std::size_t>(i) % masks.size()]);
       s.capture_time_ns(1'700'000'000'000'000'000LL + (i / 100) * 40'000'000LL);
       const std::string cdr = pomnet::record::to_cdr(s);
       bytes += cdr.size();
@@ -123,7 +131,7 @@ void bench_replay_schedule(double seconds) {
   const auto t0 = Clock::now();
   for (std::size_t i = 0; i < schedule_ns.size(); ++i) {
     const auto deadline = t0 + std::chrono::nanoseconds(schedule_ns[i]);
-    std::this_thread::sleep_until(deadline);
+    pomnet::record::sleep_until_precise(deadline);
     late_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - deadline).count());
     pomnet::Silhouette s;
     pomnet::record::from_cdr(cdr[i % 100], s);  // as replay does: decode, then write

@@ -1,5 +1,7 @@
 #include "pomnet/record/record_common.hpp"
 
+#include <thread>
+
 namespace pomnet::record {
 namespace {
 struct Embedded {
@@ -37,6 +39,11 @@ const std::vector<TopicInfo>& all_topics() {
       {dds::kStatusTopic, dds::kNodeStatusType, dds::QosClass::kStatus},
   };
   return topics;
+}
+
+void sleep_until_precise(std::chrono::steady_clock::time_point deadline, std::chrono::microseconds spin) {
+  std::this_thread::sleep_until(deadline - spin);
+  while (std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
 }
 
 std::vector<std::string> split_list(std::string_view text) {

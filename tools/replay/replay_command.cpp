@@ -253,7 +253,7 @@ int run_replay(int argc, char** argv) {
         const auto offset = std::chrono::nanoseconds(
             static_cast<std::int64_t>(static_cast<double>(e.log_time - play.front().log_time) / options.rate));
         const auto deadline = t0 + offset;
-        std::this_thread::sleep_until(deadline);
+        record::sleep_until_precise(deadline);
         const auto now = std::chrono::steady_clock::now();
         lateness_ms.push_back(std::chrono::duration<double, std::milli>(now - deadline).count());
         if (e.publisher->publish(*e.cdr)) ++published;

@@ -7,6 +7,7 @@
 // header included, i.e. what went on the wire. Channel metadata: "topic",
 // "qos" (sensor-stream | result | status), "partition", "room".
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -65,6 +66,11 @@ template <typename T>
 std::string sample_room(const T& s) {
   return s.room();
 }
+
+// Sleeps until an absolute deadline: the kernel sleep ends `spin` early and
+// the rest is a yielding spin, so wake-up latency does not add to the error.
+void sleep_until_precise(std::chrono::steady_clock::time_point deadline,
+                         std::chrono::microseconds spin = std::chrono::microseconds(500));
 
 // Comma-separated list; empty items dropped.
 std::vector<std::string> split_list(std::string_view text);
