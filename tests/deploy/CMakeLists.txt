@@ -35,3 +35,11 @@ add_dependencies(test_deploy_netns pomnet pomnet-fusion-server deploy_room_publi
 add_test(NAME DeployInstall.InstallTreeAndUnits
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+
+# Two rooms, one domain: partitions keep them apart; a room added later.
+pomnet_test(NAME test_deploy_isolation SOURCES isolation_test.cpp DEPS pomnet::dds pomnet::idl)
+target_compile_definitions(test_deploy_isolation PRIVATE
+  POMNET_TOOL="$<TARGET_FILE:pomnet>"
+  POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>"
+  POMNET_ROOM_PUBLISHER="$<TARGET_FILE:deploy_room_publisher>")
+add_dependencies(test_deploy_isolation pomnet pomnet-fusion-server deploy_room_publisher)
