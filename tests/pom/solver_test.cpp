@@ -307,6 +307,58 @@ TEST(Solver, NaiveEqualsFastOnRandomRooms) {
   std::printf("naive vs fast: max |dq| %.3g (AVX2 kernels), %.3g (scalar kernels)\n", worst_simd, worst_scalar);
 }
 
+// Deep stacks of nearly surely occupied cells: the synthetic image's log goes
+// far below what a double's exp can hold (N underflows to 0), and must come
+// back when the stack ends. The fast solver multiplies N by each row's change
+// and recomputes exp(col) there; both solvers must still agree.
+TEST(Solver, NaiveEqualsFastWhereTheSyntheticImageUnderflows) {
+  Geometry g;
+  g.view_width = 40;
+  g.view_height = 30;
+  g.nb_cells = 60;
+  g.rectangles.assign(1, {});
+  for (int k = 0; k < g.nb_cells; ++k) {
+    // Staggered columns of a lit block, so rectangles open and close on many rows.
+    g.rectangles[0].push_back(PomRect{5 + k % 7, k % 5, 20 + k % 11, 10 + k % 13});
+  }
+  std::vector<float> v(static_cast<std::size_t>(g.view_width) * g.view_height, 0.0f);
+  for (int y = 0; y < 23; ++y) {
+    for (int x = 5; x < 31; ++x) v[static_cast<std::size_t>(y) * g.view_width + x] = 1.0f;
+  }
+  const View views[] = {View::from_values(v.data())};
+  Params p;
+  p.smoothing = 0.5;   // a_k of a surely present cell halves each iteration ...
+  p.tolerance = 0;     // ... for all 100 iterations: about 1e-30
+  std::vector<double> term(static_cast<std::size_t>(g.nb_cells), 0.0);
+  for (std::size_t k = 0; k < term.size(); k += 2) term[k] = 200;  // strong evidence of presence
+  const Frame frame{views, {}, term};
+  Solution naive, fast, scalar;
+  ASSERT_TRUE(make(g, SolverKind::naive, p)->solve(frame, naive).ok());
+  ASSERT_TRUE(make(g, SolverKind::fast, p)->solve(frame, fast).ok());
+  ASSERT_TRUE(make(g, SolverKind::fast, p, 1, false)->solve(frame, scalar).ok());
+  // The stacks are deep: sum of log a over a pixel well below -600.
+  double deepest = 0;
+  for (int y = 0; y < g.view_height; ++y) {
+    for (int x = 0; x < g.view_width; ++x) {
+      double sum = 0;
+      for (int k = 0; k < g.nb_cells; ++k) {
+        const PomRect& r = g.rectangles[0][static_cast<std::size_t>(k)];
+        if (x >= r.xmin && x <= r.xmax && y >= r.ymin && y <= r.ymax) {
+          sum += std::log(1 - naive.occupancy[static_cast<std::size_t>(k)]);
+        }
+      }
+      deepest = std::min(deepest, sum);
+    }
+  }
+  EXPECT_LT(deepest, -600);
+  EXPECT_EQ(naive.iterations, fast.iterations);
+  for (int k = 0; k < g.nb_cells; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    EXPECT_NEAR(naive.occupancy[i], fast.occupancy[i], 1e-9) << "cell " << k;
+    EXPECT_NEAR(naive.occupancy[i], scalar.occupancy[i], 1e-9) << "cell " << k;
+  }
+}
+
 TEST(Solver, RejectsBadInput) {
   const Room room = make_room(1);
   Geometry g = room.geometry;
