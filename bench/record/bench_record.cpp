@@ -9,17 +9,21 @@
 //    absolute-deadline sleeps of `pomnet replay`; prints p50/p99/max of the
 //    publish-time error against the schedule.
 //
+// 3. The real `pomnet record` over DDS, see bench_record_over_dds().
+//
 // usage: bench_record [--messages N] [--seconds S] [--dir DIR]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "pomnet/child_process.hpp"
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/partition.hpp"
@@ -144,6 +148,69 @@ void bench_replay_schedule(double seconds) {
               static_cast<unsigned long long>(reader.received()));
 }
 
+// 3. The real `pomnet record` over DDS: 100 cameras x 25 fps of silhouettes
+//    (2,500/s) plus 25 rooms' UWB at 40 Hz x 4 tags (4,000/s), paced, for
+//    `seconds`; counts what reached the file and what the recorder dropped.
+void bench_record_over_dds(double seconds, const std::string& dir) {
+  const std::string out = dir + "/bench_record_dds.mcap";
+  const std::string profile = std::string(POMNET_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
+  pomnet::ChildProcess rec({POMNET_EXE, "record", "--out", out, "--domain", "212", "--profile", profile, "--quiet",
+                            "--topics", "pomnet/silhouettes,pomnet/uwb"},
+                           dir + "/bench_record_dds.log");
+  pomnet::dds::ParticipantOptions po;
+  po.domain_id = 212;
+  po.profile_file = profile;
+  pomnet::dds::Participant participant(po);
+  std::vector<std::unique_ptr<pomnet::dds::Writer<pomnet::Silhouette>>> sil;
+  std::vector<std::unique_ptr<pomnet::dds::Writer<pomnet::UwbReading>>> uwb;
+  for (int r = 0; r < 25; ++r) {
+    pomnet::dds::WriterOptions wo;
+    wo.partitions = {pomnet::dds::partition_for_room("room" + std::to_string(r))};
+    sil.push_back(std::make_unique<pomnet::dds::Writer<pomnet::Silhouette>>(participant, wo));
+    uwb.push_back(std::make_unique<pomnet::dds::Writer<pomnet::UwbReading>>(participant, wo));
+  }
+  for (auto& w : sil) w->wait_for_matched(1, std::chrono::seconds(20));
+  for (auto& w : uwb) w->wait_for_matched(1, std::chrono::seconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto sils = make_silhouettes(100);
+  std::uint64_t sent = 0, bytes = 0;
+  const int ticks = static_cast<int>(seconds * 25);
+  const auto t0 = Clock::now();
+  for (int f = 0; f < ticks; ++f) {
+    pomnet::record::sleep_until_precise(t0 + std::chrono::milliseconds(40) * f);
+    for (int c = 0; c < 100; ++c) {
+      auto& s = sils[static_cast<std::size_t>(c)];
+      s.frame_number(static_cast<std::uint64_t>(f));
+      s.capture_time_ns(static_cast<std::int64_t>(f) * 40'000'000);
+      sil[static_cast<std::size_t>(c / 4)]->write(s);
+      bytes += s.mask().size();
+      ++sent;
+    }
+    for (int r = 0; r < 25; ++r)
+      for (int t = 0; t < 4; ++t)
+        for (int k = 0; k < 2; ++k) {  // 2 readings per 40 ms tick per tag: 50 Hz
+          pomnet::UwbReading u;
+          u.room("room" + std::to_string(r));
+          u.tag(std::to_string(t));
+          u.capture_time_ns(static_cast<std::int64_t>(f) * 40'000'000 + k);
+          uwb[static_cast<std::size_t>(r)]->write(u);
+          ++sent;
+        }
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  rec.stop(std::chrono::seconds(20));
+  auto file = pomnet::mcap::read_file(out, pomnet::mcap::ReadOptions{false, true});
+  const std::string log = rec.log();
+  const auto line = log.rfind("pomnet record:");
+  std::printf("record over DDS: sent %llu samples (%.0f/s, %.1f MB/s of masks) in %.1f s; file holds %llu (%.2f%%)\n  %s",
+              static_cast<unsigned long long>(sent), sent / wall, bytes / wall / 1e6, wall,
+              static_cast<unsigned long long>(file ? file->statistics.message_count : 0),
+              file ? 100.0 * file->statistics.message_count / sent : 0.0,
+              line == std::string::npos ? log.c_str() : log.substr(line).c_str());
+  std::filesystem::remove(out);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -157,5 +224,6 @@ int main(int argc, char** argv) {
   }
   bench_writer(n, dir);
   bench_replay_schedule(seconds);
+  bench_record_over_dds(seconds, dir);
   return 0;
 }
