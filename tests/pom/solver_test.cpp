@@ -303,8 +303,8 @@ TEST(Solver, NaiveEqualsFastOnRandomRooms) {
     }
   }
   EXPECT_LT(worst_scalar, 1e-9);
-  EXPECT_LT(worst_simd, 1e-4);  // single-precision exp; double accumulators
-  std::printf("naive vs fast: max |dq| %.3g (AVX2 kernels), %.3g (scalar kernels)\n", worst_simd, worst_scalar);
+  EXPECT_LT(worst_simd, 1e-9);  // double precision throughout (polynomial exp and log)
+  std::printf("naive vs fast: max |dq| %.3g (vector kernels), %.3g (scalar kernels)\n", worst_simd, worst_scalar);
 }
 
 // Deep stacks of nearly surely occupied cells: the synthetic image's log goes

@@ -21,8 +21,9 @@ struct Segment {
 };
 
 struct Kernels {
-  // For each of the count segments s: delta[x] = value[s], factor[x] = fac[s]
-  // over its columns.
+  // For each of the count segments s (in column order, contiguous): delta[x] =
+  // value[s], factor[x] = fac[s] over its columns. The vector version may
+  // write up to 7 columns past the last segment's end.
   void (*fill_segments)(const Segment* segs, int count, const double* value, const double* fac, double* delta,
                         double* factor);
   // One run of columns [x0, x1) at row y, where the row's rectangles change

@@ -96,11 +96,13 @@ POMNET_AVX512 void fill_segments_avx512(const Segment* segs, int count, const do
   for (int i = 0; i < count; ++i) {
     const __m512d v = _mm512_set1_pd(value[i]);
     const __m512d f = _mm512_set1_pd(fac[i]);
+    // Whole vectors: what spills past a segment's end is overwritten by the
+    // next one (segments come in column order), or lies past the row's last
+    // break, outside its runs (the arrays have 16 columns of padding).
     const int x1 = segs[i].x1;
     for (int x = segs[i].x0; x < x1; x += 8) {
-      const __mmask8 k = lanes(x1 - x);
-      _mm512_mask_storeu_pd(delta + x, k, v);
-      _mm512_mask_storeu_pd(factor + x, k, f);
+      _mm512_storeu_pd(delta + x, v);
+      _mm512_storeu_pd(factor + x, f);
     }
   }
 }

@@ -12,12 +12,17 @@
 // Two implementations behind one interface, same answers:
 //   naive — step 1 literally: multiply a_k over every rectangle's area, then
 //           integral images; O(sum of rectangle areas) per camera-iteration.
-//   fast  — one row sweep per camera-iteration keeping running column sums
-//           of log a_k (rectangles enter and leave at their boundary rows)
-//           and running column prefixes of N and N*B (each rectangle reads
-//           them at its two boundary rows); O(W*H + sum of widths), pixels no
-//           visible rectangle covers skipped, vector exp (AVX2/FMA when the
-//           CPU has it, scalar otherwise), double accumulators.
+//   fast  — one sweep per camera-iteration over the rows where rectangles
+//           open or close, touching only those rectangles' columns: per
+//           column, the running sum of log a_k (N = its exp, multiplied by
+//           each row's change, exp(sum) again only near underflow) and the
+//           column prefixes of N and N*B kept as base + N * (row, or column
+//           prefix of the view); at each such row the prefixes are summed
+//           along x so each rectangle reads its two sums in O(1).
+//           O(sum over those rows of their rectangles' column union + cells)
+//           per camera-iteration, no per-pixel work; AVX-512 kernels when the
+//           CPU has them (chosen at run time), scalar otherwise; double
+//           precision throughout.
 // A Solver object owns every buffer: solve() allocates nothing per iteration
 // (and nothing per frame after the first). Pure: standard library only.
 
@@ -102,7 +107,7 @@ Result<SolverKind> parse_solver_kind(std::string_view name);
 struct SolverOptions {
   SolverKind kind = SolverKind::fast;
   int threads = 1;          // cameras solved in parallel on up to this many threads
-  bool allow_simd = true;   // fast: use AVX2/FMA kernels when the CPU supports them
+  bool allow_simd = true;   // fast: use the AVX-512 kernels when the CPU supports them
 };
 
 class Solver {
@@ -121,7 +126,7 @@ class Solver {
   const Geometry& geometry() const { return geometry_; }
   const Params& params() const { return params_; }
   SolverKind kind() const { return options_.kind; }
-  // Whether the fast solver runs its AVX2/FMA kernels on this CPU.
+  // Whether the fast solver runs its AVX-512 kernels on this CPU.
   bool uses_simd() const;
 
  protected:
