@@ -604,9 +604,8 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
   }
   auto camera_task = [&](int i) {
     const int c = present_[static_cast<std::size_t>(i)];
-    std::vector<double>& r = per_camera_[static_cast<std::size_t>(c)];
-    std::fill(r.begin(), r.end(), 0.0);
-    camera_log_ratio(c, absence_, r);
+    // Zeroed at the start of the frame; every visible cell is overwritten.
+    camera_log_ratio(c, absence_, per_camera_[static_cast<std::size_t>(c)]);
   };
   const double s = params_.smoothing;
   int stable = 0;

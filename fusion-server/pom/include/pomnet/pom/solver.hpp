@@ -137,8 +137,9 @@ class Solver {
   virtual void begin_frame(int camera, const float* values) = 0;
   // Called once per iteration, before the cameras, with the absence probabilities.
   virtual void begin_iteration(std::span<const double> absence) { (void)absence; }
-  // Adds camera c's log ratio of every visible cell to ratio (size nb_cells,
-  // zeroed by the caller) for absence probabilities `absence`.
+  // Writes camera c's log ratio of every visible cell into ratio (size
+  // nb_cells; the caller zeroes it once per frame, so the cells not visible
+  // in c stay 0) for absence probabilities `absence`.
   virtual void camera_log_ratio(int camera, std::span<const double> absence, std::span<double> ratio) = 0;
   // v[k] = exp(v[k]) (step 4 of an iteration); std::exp unless overridden.
   virtual void exp_in_place(std::span<double> v);
