@@ -41,8 +41,10 @@ struct Kernels {
   // x0 = (D + l (I - 2J)) / (A + l I), I = sum_n[j], J = sum_nb[j], l = lambda[k].
   void (*log_ratios)(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,
                      double A, double D, double inv_2s2, double* ratio);
-  // out[k] = max(log(a[k]), floor) for k in [0, count).
-  void (*log_floor)(const double* a, double* out, int count, double floor);
+  // out[k] = max(log(a[k]), floor), lambda[k] = 1 - 1 / a[k] for k in [0, count).
+  void (*log_floor)(const double* a, double* out, double* lambda, int count, double floor);
+  // a[k] = s a[k] + (1 - s) / (1 + exp(t[k])); returns max |change of a[k]|.
+  double (*update_absence)(double* a, const double* t, int count, double s);
   // v[k] = exp(v[k]) for k in [0, count).
   void (*exp_in_place)(double* v, int count);
 };

@@ -7,9 +7,10 @@
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 // GCC 12 reports its own AVX-512 intrinsics (which pass _mm512_undefined_pd()
-// as the unused source operand) as "may be used uninitialized" once inlined.
+// as the unused source operand) as "(may be) used uninitialized" once inlined.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #define POMNET_HAVE_SIMD_KERNELS 1
 #endif
@@ -163,13 +164,32 @@ POMNET_AVX512 void log_ratios_avx512(const int* cells, int count, const double* 
   }
 }
 
-POMNET_AVX512 void log_floor_avx512(const double* a, double* out, int count, double floor) {
+POMNET_AVX512 void log_floor_avx512(const double* a, double* out, double* lambda, int count, double floor) {
   const __m512d f = _mm512_set1_pd(floor);
+  const __m512d one = _mm512_set1_pd(1.0);
   for (int k = 0; k < count; k += 8) {
     const __mmask8 m = lanes(count - k);
-    const __m512d v = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), m, a + k);
+    const __m512d v = _mm512_mask_loadu_pd(one, m, a + k);
     _mm512_mask_storeu_pd(out + k, m, _mm512_max_pd(log8(v), f));
+    _mm512_mask_storeu_pd(lambda + k, m, _mm512_sub_pd(one, _mm512_div_pd(one, v)));
   }
+}
+
+POMNET_AVX512 double update_absence_avx512(double* a, const double* t, int count, double s) {
+  const __m512d sv = _mm512_set1_pd(s);
+  const __m512d rest = _mm512_set1_pd(1 - s);
+  const __m512d one = _mm512_set1_pd(1.0);
+  __m512d e = _mm512_setzero_pd();
+  for (int k = 0; k < count; k += 8) {
+    const __mmask8 m = lanes(count - k);
+    const __m512d old_a = _mm512_maskz_loadu_pd(m, a + k);
+    const __m512d x = exp8(_mm512_maskz_loadu_pd(m, t + k));
+    const __m512d np = _mm512_fmadd_pd(sv, old_a, _mm512_div_pd(rest, _mm512_add_pd(one, x)));
+    const __m512d change = _mm512_abs_pd(_mm512_sub_pd(old_a, np));
+    e = _mm512_mask_max_pd(e, m, e, change);
+    _mm512_mask_storeu_pd(a + k, m, np);
+  }
+  return _mm512_reduce_max_pd(e);
 }
 
 POMNET_AVX512 void exp_in_place_avx512(double* v, int count) {
@@ -183,7 +203,7 @@ POMNET_AVX512 void exp_in_place_avx512(double* v, int count) {
 
 const Kernels* simd_kernels() {
   static const Kernels kernels{&fill_segments_avx512, &sweep_run_avx512, &log_ratios_avx512, &log_floor_avx512,
-                               &exp_in_place_avx512};
+                               &update_absence_avx512, &exp_in_place_avx512};
   static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
                                 __builtin_cpu_supports("avx512vl");
   return supported ? &kernels : nullptr;

@@ -50,8 +50,21 @@ void log_ratios_scalar(const int* cells, int count, const double* sum_n, const d
   }
 }
 
-void log_floor_scalar(const double* a, double* out, int count, double floor) {
-  for (int k = 0; k < count; ++k) out[k] = std::max(std::log(a[k]), floor);
+void log_floor_scalar(const double* a, double* out, double* lambda, int count, double floor) {
+  for (int k = 0; k < count; ++k) {
+    out[k] = std::max(std::log(a[k]), floor);
+    lambda[k] = 1 - 1 / a[k];
+  }
+}
+
+double update_absence_scalar(double* a, const double* t, int count, double s) {
+  double e = 0;
+  for (int k = 0; k < count; ++k) {
+    const double np = s * a[k] + (1 - s) / (1 + std::exp(t[k]));
+    e = std::max(e, std::abs(a[k] - np));
+    a[k] = np;
+  }
+  return e;
 }
 
 void exp_in_place_scalar(double* v, int count) {
@@ -62,7 +75,7 @@ void exp_in_place_scalar(double* v, int count) {
 
 const Kernels& scalar_kernels() {
   static const Kernels kernels{&fill_segments_scalar, &sweep_run_scalar, &log_ratios_scalar, &log_floor_scalar,
-                               &exp_in_place_scalar};
+                               &update_absence_scalar, &exp_in_place_scalar};
   return kernels;
 }
 

@@ -386,16 +386,19 @@ class FastSolver final : public Solver {
   }
 
   void begin_iteration(std::span<const double> absence) override {
-    kernels_->log_floor(absence.data(), log_a_.data(), static_cast<int>(absence.size()), -700.0);
     // The log each cell puts in the synthetic images (0 when left out), and
     // lambda = 1 - 1 / a of step 3.
-    for (std::size_t k = 0; k < absence.size(); ++k) {
-      if (!(absence[k] <= params_.proba_ignored)) log_a_[k] = 0;
-      lambda_[k] = 1 - 1 / absence[k];
+    kernels_->log_floor(absence.data(), log_a_.data(), lambda_.data(), static_cast<int>(absence.size()), -700.0);
+    if (params_.proba_ignored < 1) {
+      for (std::size_t k = 0; k < absence.size(); ++k) {
+        if (!(absence[k] <= params_.proba_ignored)) log_a_[k] = 0;
+      }
     }
   }
 
-  void exp_in_place(std::span<double> v) override { kernels_->exp_in_place(v.data(), static_cast<int>(v.size())); }
+  double update_absence(std::span<double> absence, std::span<const double> t) override {
+    return kernels_->update_absence(absence.data(), t.data(), static_cast<int>(absence.size()), params_.smoothing);
+  }
 
   void camera_log_ratio(int camera, std::span<const double> absence, std::span<double> ratio) override {
     Camera& cam = cams_[static_cast<std::size_t>(camera)];
@@ -505,8 +508,15 @@ Solver::~Solver() = default;
 
 bool Solver::uses_simd() const { return simd_active(); }
 
-void Solver::exp_in_place(std::span<double> v) {
-  for (double& x : v) x = std::exp(x);
+double Solver::update_absence(std::span<double> absence, std::span<const double> t) {
+  const double s = params_.smoothing;
+  double e = 0;
+  for (std::size_t k = 0; k < absence.size(); ++k) {
+    const double np = s * absence[k] + (1 - s) / (1 + std::exp(t[k]));
+    e = std::max(e, std::abs(absence[k] - np));
+    absence[k] = np;
+  }
+  return e;
 }
 
 Result<std::unique_ptr<Solver>> Solver::create(Geometry geometry, Params params, SolverOptions options) {
@@ -607,7 +617,6 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
     // Zeroed at the start of the frame; every visible cell is overwritten.
     camera_log_ratio(c, absence_, per_camera_[static_cast<std::size_t>(c)]);
   };
-  const double s = params_.smoothing;
   int stable = 0;
   int it = 0;
   for (; stable < params_.stable_iterations && it < params_.max_iterations; ++it) {
@@ -623,13 +632,7 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
       for (std::size_t k = 0; k < g; ++k) total_[k] += r[k];
     }
     for (std::size_t k = 0; k < g; ++k) total_[k] += log_prior_ratio_[k];
-    exp_in_place(total_);
-    double e = 0;
-    for (std::size_t k = 0; k < g; ++k) {
-      const double np = s * absence_[k] + (1 - s) / (1 + total_[k]);
-      e = std::max(e, std::abs(absence_[k] - np));
-      absence_[k] = np;
-    }
+    const double e = update_absence(absence_, total_);
     stable = e < params_.tolerance ? stable + 1 : 0;
     if (observer) {
       IterationInfo info;

@@ -141,8 +141,9 @@ class Solver {
   // nb_cells; the caller zeroes it once per frame, so the cells not visible
   // in c stay 0) for absence probabilities `absence`.
   virtual void camera_log_ratio(int camera, std::span<const double> absence, std::span<double> ratio) = 0;
-  // v[k] = exp(v[k]) (step 4 of an iteration); std::exp unless overridden.
-  virtual void exp_in_place(std::span<double> v);
+  // Step 4 of an iteration with t[k] = log(p_k / (1 - p_k)) + L_k:
+  // a_k <- s a_k + (1 - s) / (1 + exp(t[k])); returns max_k |change of a_k|.
+  virtual double update_absence(std::span<double> absence, std::span<const double> t);
   virtual bool simd_active() const { return false; }
 
   Geometry geometry_;
