@@ -1,8 +1,8 @@
 # pomnet::pom — the POM solver (naive and fast), the UWB term and detections.
-# Pure: standard library only. The AVX2/FMA kernels carry a target attribute
+# Pure: standard library only. The AVX-512 kernels carry a target attribute
 # and are chosen at run time, so the default build stays portable.
 pomnet_library(NAME pom
-  SOURCES src/solver.cpp src/kernels_scalar.cpp src/kernels_avx2.cpp src/uwb_term.cpp
+  SOURCES src/solver.cpp src/kernels_scalar.cpp src/kernels_avx512.cpp src/uwb_term.cpp
     src/detections.cpp
   PUBLIC_DEPS pomnet::core
   PRIVATE_DEPS Threads::Threads)

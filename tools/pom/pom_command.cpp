@@ -39,7 +39,7 @@ constexpr const char* kUsage =
     "options:\n"
     "  --solver naive|fast         solver implementation (default fast); same answers\n"
     "  --threads N                 solve cameras on up to N threads (default 1)\n"
-    "  --no-simd                   fast solver: use the portable kernels, not AVX2/FMA\n"
+    "  --no-simd                   fast solver: use the portable kernels, not the AVX-512 ones\n"
     "  --frames FIRST:COUNT        process these frames instead of the file's PROCESS lines\n"
     "  --base-dir DIR              resolve relative paths from DIR (default: the .pom file's directory)\n"
     "  --input-view-format F       override INPUT_VIEW_FORMAT\n"

@@ -1,6 +1,6 @@
 #pragma once
 // Inner loops of the fast solver: a portable scalar version and an AVX-512
-// version (kernels_avx2.cpp, compiled with a target attribute and chosen at
+// version (kernels_avx512.cpp, compiled with a target attribute and chosen at
 // run time), same signatures, both double precision throughout.
 //
 // The sweep keeps, per column x, the running sum col[x] of log a_k over the
