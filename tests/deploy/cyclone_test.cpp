@@ -32,6 +32,7 @@
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
+#include "../support/ideal_mask.hpp"
 
 namespace pomnet {
 namespace {
@@ -62,16 +63,6 @@ std::optional<std::string> ensure_cyclone() {
   if (rc != 0 || !cyclone_installed())
     return "apt-get install cyclonedds-dev cyclonedds-tools failed (offline?)";
   return std::nullopt;
-}
-
-std::vector<std::uint8_t> person_mask(const config::Room& room, int camera, Eigen::Vector2d at) {
-  const auto cam = geometry::CameraModel::from_config(room.cameras(camera));
-  const int w = cam->view_width(), h = cam->view_height();
-  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-  const PomRect r = geometry::person_rectangle(*cam, at);
-  for (int y = r.ymin; y <= r.ymax; ++y)
-    for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
-  return rle::encode_mask(mask.data(), w, h, w);
 }
 
 long count_of(const std::string& out, const std::string& what) {
@@ -141,7 +132,7 @@ TEST(CycloneInterop, CyclonePeerReceivesDetectionsAndFeedsUwbToTheFusionServer) 
       s.frame_number(f);
       s.width(static_cast<uint16_t>(room.cameras(c).view_width()));
       s.height(static_cast<uint16_t>(room.cameras(c).view_height()));
-      s.mask(person_mask(room, c, alice));
+      s.mask(testing::ideal_mask_rle(room, c, {alice}));
       silhouettes.write(s);
     }
     std::this_thread::sleep_for(40ms);

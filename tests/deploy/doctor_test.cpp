@@ -27,6 +27,7 @@
 #include "pomnet/dds/status_reporter.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
+#include "../support/ideal_mask.hpp"
 
 namespace pomnet {
 namespace {
@@ -36,16 +37,6 @@ using deploy_test::temp_path;
 
 const std::string kRoomFile = POMNET_SOURCE_DIR "/tests/data/test-room.textproto";
 const std::string kProfile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
-
-std::vector<std::uint8_t> person_mask(const config::Room& room, int camera, Eigen::Vector2d at) {
-  const auto cam = geometry::CameraModel::from_config(room.cameras(camera));
-  const int w = cam->view_width(), h = cam->view_height();
-  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-  const PomRect r = geometry::person_rectangle(*cam, at);
-  for (int y = r.ymin; y <= r.ymax; ++y)
-    for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
-  return rle::encode_mask(mask.data(), w, h, w);
-}
 
 // 200..231: away from the tests/dds domains, since the doctor watches every room.
 int doctor_domain() { return 200 + static_cast<int>(::getpid() % 32); }
@@ -95,7 +86,7 @@ TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
     s.frame_number(f);
     s.width(static_cast<uint16_t>(room.cameras(0).view_width()));
     s.height(static_cast<uint16_t>(room.cameras(0).view_height()));
-    s.mask(person_mask(room, 0, alice));
+    s.mask(testing::ideal_mask_rle(room, 0, {alice}));
     silhouettes.write(s);
     if (f % 5 == 0) {
       pomnet::UwbReading r;

@@ -25,6 +25,7 @@
 #include "pomnet/dds/status_reporter.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
+#include "../support/ideal_mask.hpp"
 
 namespace pomnet {
 namespace {
@@ -71,13 +72,9 @@ int run(int argc, char** argv) {
   std::vector<Cam> cams;
   for (int c = 0; c < room.cameras_size(); ++c) {
     if (!only_cameras.empty() && !only_cameras.count(room.cameras(c).id())) continue;
-    const auto model = geometry::CameraModel::from_config(room.cameras(c));
-    const int w = model->view_width(), h = model->view_height();
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-    const PomRect r = geometry::person_rectangle(*model, Eigen::Vector2d(x, y));
-    for (int yy = r.ymin; yy <= r.ymax; ++yy)
-      for (int xx = r.xmin; xx <= r.xmax; ++xx) mask[static_cast<std::size_t>(yy) * w + xx] = 1;
-    cams.push_back({room.cameras(c).id(), w, h, rle::encode_mask(mask.data(), w, h, w)});
+    const int w = static_cast<int>(room.cameras(c).view_width());
+    const int h = static_cast<int>(room.cameras(c).view_height());
+    cams.push_back({room.cameras(c).id(), w, h, testing::ideal_mask_rle(room, c, {{x, y}})});
   }
 
   try {

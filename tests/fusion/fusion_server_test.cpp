@@ -23,6 +23,7 @@
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
+#include "../support/ideal_mask.hpp"
 
 namespace pomnet::fusion {
 namespace {
@@ -31,16 +32,6 @@ using namespace std::chrono_literals;
 
 const std::string kRoomFile = POMNET_SOURCE_DIR "/tests/data/test-room.textproto";
 const std::string kProfile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
-
-std::vector<std::uint8_t> rle_person_mask(const config::Room& room, int camera, Eigen::Vector2d at) {
-  const auto cam = geometry::CameraModel::from_config(room.cameras(camera));
-  const int w = cam->view_width(), h = cam->view_height();
-  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-  const PomRect r = geometry::person_rectangle(*cam, at);
-  for (int y = r.ymin; y <= r.ymax; ++y)
-    for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
-  return rle::encode_mask(mask.data(), w, h, w);
-}
 
 class FusionServerProcess : public ::testing::Test {
  protected:
@@ -92,7 +83,7 @@ class FusionServerProcess : public ::testing::Test {
     s.frame_number(frame);
     s.width(static_cast<uint16_t>(room_.cameras(camera_index).view_width()));
     s.height(static_cast<uint16_t>(room_.cameras(camera_index).view_height()));
-    s.mask(rle_person_mask(room_, camera_index, at));
+    s.mask(testing::ideal_mask_rle(room_, camera_index, {at}));
     silhouettes_->write(s);
   }
 

@@ -7,9 +7,12 @@
 #include <vector>
 
 #include "pomnet/rle.hpp"
+#include "../support/ideal_mask.hpp"
 
 namespace pomnet::fusion {
 namespace {
+
+using pomnet::testing::ideal_mask;
 
 constexpr TimeNs ms(double v) { return static_cast<TimeNs>(v * 1e6); }
 
@@ -19,24 +22,6 @@ config::Room test_room() {
   auto room = config::load_room(POMNET_SOURCE_DIR "/tests/data/test-room.textproto");
   EXPECT_TRUE(room.ok()) << room.error();
   return *room;
-}
-
-// The ideal mask of people standing at `people` in camera c: the union of
-// their POM rectangles, as the model assumes.
-std::vector<std::uint8_t> ideal_mask(const config::Room& room, int camera,
-                                     const std::vector<Eigen::Vector2d>& people) {
-  const auto cam = geometry::CameraModel::from_config(room.cameras(camera));
-  EXPECT_TRUE(cam.ok());
-  const int w = cam->view_width();
-  const int h = cam->view_height();
-  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-  for (const auto& p : people) {
-    const PomRect r = geometry::person_rectangle(*cam, p);
-    if (!r.visible()) continue;
-    for (int y = r.ymin; y <= r.ymax; ++y)
-      for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
-  }
-  return mask;
 }
 
 struct Feeder {
