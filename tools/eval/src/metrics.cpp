@@ -147,6 +147,18 @@ Status check_options(const EvalOptions& o) {
   return Status::ok_status();
 }
 
+// Adds one frame's CLEAR counts at every radius to the running totals.
+void add_clear_frame(const std::vector<Point2>& truth, const std::vector<Point2>& detections,
+                     const EvalOptions& o, std::vector<ClearCounts>& clear) {
+  for (std::size_t r = 0; r < clear.size(); ++r) {
+    const ClearCounts c = clear_frame(truth, detections, o.clear_radii_m[r]);
+    clear[r].tp += c.tp;
+    clear[r].fp += c.fp;
+    clear[r].fn += c.fn;
+    clear[r].closeness += c.closeness;
+  }
+}
+
 void finish(Evaluation& e, const EvalOptions& o, const std::vector<ClearCounts>& clear) {
   std::sort(e.errors.begin(), e.errors.end());
   e.all = error_stats(e.errors);
@@ -230,13 +242,7 @@ Result<Evaluation> evaluate_detections(const GroundTruth& truth,
     e.missing += s.missing;
     e.inaccurate += s.inaccurate;
     e.errors.insert(e.errors.end(), s.errors.begin(), s.errors.end());
-    for (std::size_t r = 0; r < clear.size(); ++r) {
-      const ClearCounts c = clear_frame(gt, dets, options.clear_radii_m[r]);
-      clear[r].tp += c.tp;
-      clear[r].fp += c.fp;
-      clear[r].fn += c.fn;
-      clear[r].closeness += c.closeness;
-    }
+    add_clear_frame(gt, dets, options, clear);
   }
   finish(e, options, clear);
   return e;
@@ -294,13 +300,7 @@ Result<Evaluation> evaluate_uwb(const GroundTruth& truth, const std::vector<UwbS
       }
     }
     e.detections += static_cast<long>(chosen.size());
-    for (std::size_t r = 0; r < clear.size(); ++r) {
-      const ClearCounts c = clear_frame(gt, chosen, options.clear_radii_m[r]);
-      clear[r].tp += c.tp;
-      clear[r].fp += c.fp;
-      clear[r].fn += c.fn;
-      clear[r].closeness += c.closeness;
-    }
+    add_clear_frame(gt, chosen, options, clear);
   }
   finish(e, options, clear);
   return e;
