@@ -1,7 +1,10 @@
 // pomnet::mcap on in-memory buffers: round trip per compression, corrupt
 // bytes, truncated files recovered up to the last complete chunk.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -259,6 +262,87 @@ TEST(Mcap, WriteErrorStillEndsTheFile) {
   EXPECT_TRUE(f->has_summary);
   EXPECT_GT(f->messages.size(), 0u);
   EXPECT_LE(f->messages.size(), static_cast<std::size_t>(written));
+}
+
+std::string to_disk(const std::vector<std::uint8_t>& bytes, const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".mcap");
+  std::ofstream f(path, std::ios::binary);
+  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return path.string();
+}
+
+std::vector<Message> all_from_reader(Reader& r) {
+  std::vector<Message> out;
+  Message m;
+  while (true) {
+    auto more = r.next(m);
+    EXPECT_TRUE(more.ok()) << more.error();
+    if (!more.ok() || !*more) break;
+    out.push_back(m);
+  }
+  return out;
+}
+
+TEST(McapStreaming, ScanFileSeesEveryMessageAndValidates) {
+  auto w = write_file(Compression::kZstd, 2048, 500);
+  const auto path = to_disk(w.bytes, "scan");
+  std::vector<Message> seen;
+  auto f = scan_file(path, [&](const MessageView& m) {
+    seen.push_back(to_message(m));
+    return Status{};
+  });
+  ASSERT_TRUE(f.ok()) << f.error();
+  EXPECT_TRUE(f->has_summary);
+  EXPECT_TRUE(f->messages.empty());
+  EXPECT_EQ(f->statistics.message_count, 500u);
+  EXPECT_GT(f->chunk_indexes.size(), 5u);
+  expect_same(seen, w.messages);
+  // A flipped byte inside a chunk: the scan names the CRC.
+  auto bad = w.bytes;
+  bad[300] ^= 0x5A;
+  const auto bad_path = to_disk(bad, "scan_bad");
+  auto g = scan_file(bad_path, nullptr);
+  EXPECT_FALSE(g.ok());
+  std::filesystem::remove(path);
+  std::filesystem::remove(bad_path);
+}
+
+TEST(McapStreaming, ReaderGivesMessagesChunkByChunkFromTheSummary) {
+  auto w = write_file(Compression::kLz4, 1024, 400);
+  const auto path = to_disk(w.bytes, "reader");
+  Reader r;
+  ASSERT_TRUE(r.open(path).ok());
+  EXPECT_TRUE(r.file().has_summary);
+  EXPECT_EQ(r.file().statistics.message_count, 400u);
+  EXPECT_EQ(r.file().channels.size(), 2u);
+  expect_same(all_from_reader(r), w.messages);
+  r.rewind();
+  expect_same(all_from_reader(r), w.messages);
+  std::filesystem::remove(path);
+}
+
+TEST(McapStreaming, ReaderScansARecoveredFile) {
+  auto w = write_file(Compression::kNone, 1024, 300, /*close=*/false);
+  auto cut = w.bytes;
+  cut.resize(cut.size() - 10);  // the last chunk is cut: its messages are lost
+  const auto path = to_disk(cut, "reader_recovered");
+  auto whole = read(cut);
+  ASSERT_TRUE(whole.ok()) << whole.error();
+  Reader r;
+  auto s = r.open(path);
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_TRUE(r.file().recovered);
+  EXPECT_FALSE(r.file().has_summary);
+  EXPECT_EQ(r.file().statistics.message_count, whole->messages.size());
+  expect_same(all_from_reader(r), whole->messages);
+  std::filesystem::remove(path);
+}
+
+TEST(McapStreaming, ReaderOnAMissingFileIsAnError) {
+  Reader r;
+  const auto s = r.open("/nonexistent/x.mcap");
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message.find("cannot open"), std::string::npos) << s.message;
 }
 
 }  // namespace

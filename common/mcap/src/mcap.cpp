@@ -9,7 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <iterator>
+#include <algorithm>
 #include <set>
 
 namespace pomnet::mcap {
@@ -550,6 +550,64 @@ Status Writer::close() {
 
 namespace {
 
+// Random access to the file's bytes: memory, or a file read with pread(2)
+// into one reusable buffer (so that a reader holds one record at a time).
+class Source {
+ public:
+  virtual ~Source() = default;
+  virtual std::uint64_t size() const = 0;
+  // n bytes at offset (offset + n <= size()); valid until the next call.
+  virtual Result<const std::uint8_t*> get(std::uint64_t offset, std::uint64_t n) = 0;
+};
+
+class MemorySource final : public Source {
+ public:
+  MemorySource(const std::uint8_t* d, std::size_t n) : d_(d), n_(n) {}
+  std::uint64_t size() const override { return n_; }
+  Result<const std::uint8_t*> get(std::uint64_t offset, std::uint64_t) override { return d_ + offset; }
+
+ private:
+  const std::uint8_t* d_;
+  std::size_t n_;
+};
+
+class FileSource final : public Source {
+ public:
+  ~FileSource() override {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Status open(const std::string& path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) return Status::error("cannot open " + path + ": " + std::strerror(errno));
+    const off_t end = ::lseek(fd_, 0, SEEK_END);
+    if (end < 0) return Status::error("cannot read " + path + ": " + std::strerror(errno));
+    size_ = static_cast<std::uint64_t>(end);
+    return {};
+  }
+  std::uint64_t size() const override { return size_; }
+  Result<const std::uint8_t*> get(std::uint64_t offset, std::uint64_t n) override {
+    if (n > (std::uint64_t{1} << 34)) return Status::error("implausible record of " + std::to_string(n) + " bytes");
+    buffer_.resize(n);
+    std::uint64_t done = 0;
+    while (done < n) {
+      const ssize_t r = ::pread(fd_, buffer_.data() + done, n - done, static_cast<off_t>(offset + done));
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) return Status::error("read " + at(offset + done) + " failed: " + (r < 0 ? std::strerror(errno) : "end of file"));
+      done += static_cast<std::uint64_t>(r);
+    }
+    return buffer_.data();
+  }
+  // Big buffers are given back after a use so that memory stays bounded.
+  void trim() {
+    if (buffer_.capacity() > (64u << 20)) std::vector<std::uint8_t>().swap(buffer_);
+  }
+
+ private:
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+  std::vector<std::uint8_t> buffer_;
+};
+
 struct RecordView {
   Opcode op;
   std::uint64_t offset;  // of the opcode
@@ -557,24 +615,47 @@ struct RecordView {
   std::uint64_t length;
 };
 
-// Next record at `pos` in [0, size); nullopt with a reason when it does not fit.
-std::optional<RecordView> record_at(const std::uint8_t* d, std::size_t size, std::uint64_t pos, std::string& why) {
-  if (pos + 9 > size) {
-    why = "record header " + at(pos) + " cut off (file is " + std::to_string(size) + " bytes)";
+std::string opcode_hex(std::uint8_t op) {
+  char h[3];
+  std::snprintf(h, sizeof h, "%02x", op);
+  return h;
+}
+
+// The record at `pos` in [0, limit); nullopt with a reason when it does not
+// fit. With crc, the record's bytes are added to it.
+std::optional<RecordView> record_at(Source& src, std::uint64_t limit, std::uint64_t pos, std::string& why,
+                                    std::uint32_t* crc = nullptr) {
+  if (pos + 9 > limit) {
+    why = "record header " + at(pos) + " cut off (file is " + std::to_string(src.size()) + " bytes)";
     return std::nullopt;
   }
+  auto head = src.get(pos, 9);
+  if (!head) {
+    why = head.error();
+    return std::nullopt;
+  }
+  const std::uint8_t op = (*head)[0];
   std::uint64_t len = 0;
-  for (int i = 0; i < 8; ++i) len |= static_cast<std::uint64_t>(d[pos + 1 + i]) << (8 * i);
-  if (len > size - pos - 9) {
-    why = "record (opcode 0x" + [&] {
-      char h[3];
-      std::snprintf(h, sizeof h, "%02x", d[pos]);
-      return std::string(h);
-    }() + ") " + at(pos) + " claims " + std::to_string(len) + " bytes, only " + std::to_string(size - pos - 9) +
-          " remain";
+  for (int i = 0; i < 8; ++i) len |= static_cast<std::uint64_t>((*head)[1 + i]) << (8 * i);
+  if (crc) *crc = crc32(*head, 9, *crc);
+  if (len > limit - pos - 9) {
+    why = "record (opcode 0x" + opcode_hex(op) + ") " + at(pos) + " claims " + std::to_string(len) + " bytes, only " +
+          std::to_string(limit - pos - 9) + " remain";
     return std::nullopt;
   }
-  return RecordView{static_cast<Opcode>(d[pos]), pos, d + pos + 9, len};
+  auto body = src.get(pos + 9, len);
+  if (!body) {
+    why = body.error();
+    return std::nullopt;
+  }
+  if (crc) *crc = crc32(*body, len, *crc);
+  return RecordView{static_cast<Opcode>(op), pos, *body, len};
+}
+
+// Record at `pos` inside an in-memory buffer (a decompressed chunk).
+std::optional<RecordView> record_in(const std::uint8_t* d, std::size_t size, std::uint64_t pos, std::string& why) {
+  MemorySource m(d, size);
+  return record_at(m, size, pos, why);
 }
 
 Status decompress(const std::string& compression, const std::uint8_t* src, std::size_t n, std::uint64_t expected,
@@ -635,8 +716,24 @@ struct ChunkInfo {
   std::uint64_t compressed_size = 0;
 };
 
-// Parses a chunk record, checks its CRC, and appends its messages.
-Status read_chunk(const RecordView& r, File& file, bool messages, ChunkInfo& info) {
+Result<MessageView> parse_message(const RecordView& rec, const std::string& where) {
+  if (rec.length < 22) return Status::error(where + ": message record too short");
+  In m(rec.body, rec.length, where);
+  MessageView v;
+  v.channel_id = m.u16();
+  v.sequence = m.u32();
+  v.log_time = m.u64();
+  v.publish_time = m.u64();
+  v.size = m.left();
+  v.data = m.view(v.size);
+  return v;
+}
+
+// Parses a chunk record, checks its CRC, and hands each message to on_message
+// (schemas and channels inside the chunk go into `file`). `records` is the
+// caller's buffer for the decompressed chunk.
+Status read_chunk(const RecordView& r, File& file, const MessageCallback* on_message, ChunkInfo& info,
+                  std::vector<std::uint8_t>& records) {
   In in(r.body, r.length, "chunk " + at(r.offset));
   info.start = in.u64();
   info.end = in.u64();
@@ -646,7 +743,6 @@ Status read_chunk(const RecordView& r, File& file, bool messages, ChunkInfo& inf
   info.compressed_size = in.u64();
   const std::uint8_t* payload = in.view(info.compressed_size);
   if (!in.ok()) return Status::error(in.error());
-  std::vector<std::uint8_t> records;
   if (auto s = decompress(info.compression, payload, info.compressed_size, info.uncompressed_size, records, r.offset);
       !s.ok())
     return s;
@@ -658,36 +754,27 @@ Status read_chunk(const RecordView& r, File& file, bool messages, ChunkInfo& inf
       return Status::error("chunk " + at(r.offset) + buf);
     }
   }
-  file.chunk_compressed_bytes += info.compressed_size;
-  file.chunk_uncompressed_bytes += info.uncompressed_size;
-  ++file.chunk_compressions[info.compression.empty() ? "none" : info.compression];
   std::uint64_t pos = 0;
   std::string why;
   while (pos < records.size()) {
-    auto rec = record_at(records.data(), records.size(), pos, why);
+    auto rec = record_in(records.data(), records.size(), pos, why);
     if (!rec) return Status::error("inside chunk " + at(r.offset) + ": " + why);
-    const std::string where = "record " + at(pos) + " of chunk " + at(r.offset);
+    const auto where = [&] { return "record " + at(pos) + " of chunk " + at(r.offset); };
     if (rec->op == Opcode::kMessage) {
-      if (rec->length < 22) return Status::error(where + ": message record too short");
-      if (messages) {
-        In m(rec->body, rec->length, where);
-        Message msg;
-        msg.channel_id = m.u16();
-        msg.sequence = m.u32();
-        msg.log_time = m.u64();
-        msg.publish_time = m.u64();
-        msg.data = m.raw(m.left());
-        if (!file.channels.count(msg.channel_id))
-          return Status::error(where + ": message on unknown channel " + std::to_string(msg.channel_id));
-        file.messages.push_back(std::move(msg));
+      if (on_message) {
+        auto msg = parse_message(*rec, where());
+        if (!msg) return msg.status();
+        if (!file.channels.count(msg->channel_id))
+          return Status::error(where() + ": message on unknown channel " + std::to_string(msg->channel_id));
+        if (auto s = (*on_message)(*msg); !s.ok()) return s;
       }
     } else if (rec->op == Opcode::kSchema) {
-      In s(rec->body, rec->length, where);
+      In s(rec->body, rec->length, where());
       auto schema = parse_schema(s);
       if (!schema) return schema.status();
       file.schemas[schema->id] = *schema;
     } else if (rec->op == Opcode::kChannel) {
-      In s(rec->body, rec->length, where);
+      In s(rec->body, rec->length, where());
       auto ch = parse_channel(s);
       if (!ch) return ch.status();
       file.channels[ch->id] = *ch;
@@ -697,56 +784,171 @@ Status read_chunk(const RecordView& r, File& file, bool messages, ChunkInfo& inf
   return {};
 }
 
-}  // namespace
+void count(Statistics& s, std::uint16_t channel, std::uint64_t log_time) {
+  if (s.message_count == 0) s.message_start_time = s.message_end_time = log_time;
+  ++s.message_count;
+  s.message_start_time = std::min(s.message_start_time, log_time);
+  s.message_end_time = std::max(s.message_end_time, log_time);
+  ++s.channel_message_counts[channel];
+}
 
-Result<File> read(const std::uint8_t* d, std::size_t size, const ReadOptions& options) {
-  File file;
-  file.file_size = size;
-  if (size < 8 || std::memcmp(d, kMagic, 8) != 0)
-    return Status::error("not an MCAP file: the first 8 bytes are not the MCAP magic");
-  // Is the file complete? Footer is opcode(1)+len(8)+20 bytes, then magic.
-  constexpr std::size_t kFooterRecord = 1 + 8 + 20;
-  bool complete = size >= 8 + kFooterRecord + 8 && std::memcmp(d + size - 8, kMagic, 8) == 0 &&
-                  d[size - 8 - kFooterRecord] == static_cast<std::uint8_t>(Opcode::kFooter);
-  std::uint64_t summary_start = 0, summary_offset_start = 0;
+constexpr std::size_t kFooterRecord = 1 + 8 + 20;
+
+struct Footer {
+  bool complete = false;
+  std::uint64_t at = 0, summary_start = 0, summary_offset_start = 0;
   std::uint32_t summary_crc = 0;
-  const std::uint64_t footer_at = size - 8 - kFooterRecord;
-  if (complete) {
-    In f(d + footer_at + 9, 20, "footer " + at(footer_at));
-    summary_start = f.u64();
-    summary_offset_start = f.u64();
-    summary_crc = f.u32();
-    if (summary_start > footer_at || summary_offset_start > footer_at)
-      return Status::error("footer " + at(footer_at) + ": summary offset " + std::to_string(summary_start) +
-                           " points past the footer");
-    if (summary_crc != 0 && summary_start != 0) {
-      const std::uint32_t got = crc32(d + summary_start, footer_at + 9 + 16 - summary_start);
-      if (got != summary_crc) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "summary CRC mismatch (stored %08x, computed %08x)", summary_crc, got);
-        return Status::error(std::string(buf) + " in the summary starting " + at(summary_start));
-      }
-    }
-  } else if (!options.allow_recovery) {
-    return Status::error("MCAP file of " + std::to_string(size) + " bytes has no footer: truncated");
-  }
+};
 
-  // Linear scan of the data section.
+Result<Footer> read_footer(Source& src) {
+  const std::uint64_t size = src.size();
+  auto head = src.get(0, std::min<std::uint64_t>(size, 8));
+  if (!head) return head.status();
+  if (size < 8 || std::memcmp(*head, kMagic, 8) != 0)
+    return Status::error("not an MCAP file: the first 8 bytes are not the MCAP magic");
+  Footer f;
+  if (size < 8 + kFooterRecord + 8) return f;
+  f.at = size - 8 - kFooterRecord;
+  auto tail = src.get(f.at, kFooterRecord + 8);
+  if (!tail) return tail.status();
+  const std::uint8_t* t = *tail;
+  f.complete = std::memcmp(t + kFooterRecord, kMagic, 8) == 0 && t[0] == static_cast<std::uint8_t>(Opcode::kFooter);
+  if (!f.complete) return f;
+  In in(t + 9, 20, "footer " + at(f.at));
+  f.summary_start = in.u64();
+  f.summary_offset_start = in.u64();
+  f.summary_crc = in.u32();
+  if (f.summary_start > f.at || f.summary_offset_start > f.at)
+    return Status::error("footer " + at(f.at) + ": summary offset " + std::to_string(f.summary_start) +
+                         " points past the footer");
+  return f;
+}
+
+// Parses (and CRC-checks) the summary section into `file`.
+Status read_summary(Source& src, const Footer& footer, File& file, bool& have_stats) {
+  have_stats = false;
+  if (footer.summary_start == 0) return {};
+  const std::uint64_t n = footer.at + 9 + 16 - footer.summary_start;
+  auto got_bytes = src.get(footer.summary_start, n);
+  if (!got_bytes) return got_bytes.status();
+  std::vector<std::uint8_t> summary(*got_bytes, *got_bytes + n);
+  if (footer.summary_crc != 0) {
+    const std::uint32_t got = crc32(summary.data(), summary.size());
+    if (got != footer.summary_crc) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "summary CRC mismatch (stored %08x, computed %08x)", footer.summary_crc, got);
+      return Status::error(std::string(buf) + " in the summary starting " + at(footer.summary_start));
+    }
+  }
+  const std::uint64_t base = footer.summary_start;
+  const std::uint64_t end = (footer.summary_offset_start != 0 ? footer.summary_offset_start : footer.at) - base;
+  std::uint64_t p = 0;
+  std::string why;
+  while (p < end) {
+    auto r = record_in(summary.data(), end, p, why);
+    if (!r) return Status::error("summary: " + why);
+    const std::string where = "summary record " + at(base + p);
+    In in(r->body, r->length, where);
+    if (r->op == Opcode::kSchema) {
+      auto s = parse_schema(in);
+      if (!s) return s.status();
+      file.schemas[s->id] = *s;
+    } else if (r->op == Opcode::kChannel) {
+      auto c = parse_channel(in);
+      if (!c) return c.status();
+      file.channels[c->id] = *c;
+    } else if (r->op == Opcode::kStatistics) {
+      Statistics& s = file.statistics;
+      s.message_count = in.u64();
+      s.schema_count = in.u16();
+      s.channel_count = in.u32();
+      s.attachment_count = in.u32();
+      s.metadata_count = in.u32();
+      s.chunk_count = in.u32();
+      s.message_start_time = in.u64();
+      s.message_end_time = in.u64();
+      auto m = parse_u16_u64_map(in);
+      if (!m) return m.status();
+      s.channel_message_counts = *m;
+      have_stats = true;
+    } else if (r->op == Opcode::kChunkIndex) {
+      ChunkIndex c;
+      c.message_start_time = in.u64();
+      c.message_end_time = in.u64();
+      c.chunk_start_offset = in.u64();
+      c.chunk_length = in.u64();
+      auto m = parse_u16_u64_map(in);
+      if (!m) return m.status();
+      c.message_index_offsets = *m;
+      c.message_index_length = in.u64();
+      c.compression = in.str();
+      c.compressed_size = in.u64();
+      c.uncompressed_size = in.u64();
+      if (!in.ok()) return Status::error(in.error());
+      bool is_chunk = c.chunk_start_offset + c.chunk_length <= footer.summary_start && c.chunk_length >= 9;
+      if (is_chunk) {
+        auto op = src.get(c.chunk_start_offset, 1);
+        is_chunk = op && (*op)[0] == static_cast<std::uint8_t>(Opcode::kChunk);
+      }
+      if (!is_chunk)
+        return Status::error(where + ": chunk index points " + at(c.chunk_start_offset) + ", where there is no chunk");
+      file.chunk_indexes.push_back(c);
+    }
+    if (!in.ok()) return Status::error(in.error());
+    p = r->offset + 9 + r->length;
+  }
+  file.has_summary = true;
+  return {};
+}
+
+Status read_header(Source& src, File& file) {
+  std::string why;
+  auto r = record_at(src, src.size(), 8, why);
+  if (!r) return Status::error("MCAP file has no Header record: " + why);
+  if (r->op != Opcode::kHeader) return Status::error("the first record is not a Header " + at(8));
+  In h(r->body, r->length, "header");
+  file.header.profile = h.str();
+  file.header.library = h.str();
+  if (!h.ok()) return Status::error(h.error());
+  return {};
+}
+
+// The whole-file read: validates the data section record by record (chunk
+// CRCs, data CRC, summary vs data), one record in memory at a time when the
+// source is a file. Messages go to on_message (may be null).
+Result<File> scan(Source& src, const ReadOptions& options, const MessageCallback* on_message) {
+  File file;
+  file.file_size = src.size();
+  auto footer = read_footer(src);
+  if (!footer) return footer.status();
+  const bool complete = footer->complete;
+  if (!complete && !options.allow_recovery)
+    return Status::error("MCAP file of " + std::to_string(src.size()) + " bytes has no footer: truncated");
+  bool have_stats = false;
+  if (complete) {
+    if (auto s = read_summary(src, *footer, file, have_stats); !s.ok()) return s;
+    file.chunk_indexes.clear();  // rebuilt from the scan below
+    file.has_summary = false;
+  }
+  const std::uint64_t limit = complete ? footer->at : src.size();
   std::uint64_t pos = 8;
   std::string why;
   bool first = true;
   bool data_end = false;
-  std::vector<ChunkIndex> scanned_chunks;
   Statistics computed;
   std::uint64_t last_good = 8;
+  std::uint32_t crc = crc32(kMagic, 8);
+  std::vector<std::uint8_t> records;
+  File summary_file = file;  // schemas/channels/statistics of the summary
   while (true) {
-    if (complete && pos >= footer_at) break;
-    auto r = record_at(d, size, pos, why);
+    if (complete && pos >= footer->at) break;
+    const std::uint32_t crc_before = crc;
+    auto r = record_at(src, limit, pos, why, &crc);
     if (!r) {
       if (complete) return Status::error(why);
       file.recovered = true;
       file.recovery_note = "no footer (truncated file); read up to " + at(last_good) + " of " +
-                           std::to_string(size) + ": " + why;
+                           std::to_string(src.size()) + ": " + why;
       break;
     }
     if (first) {
@@ -760,26 +962,31 @@ Result<File> read(const std::uint8_t* d, std::size_t size, const ReadOptions& op
       In e(r->body, r->length, "data end " + at(pos));
       const std::uint32_t stored = e.u32();
       if (!e.ok()) return Status::error(e.error());
-      if (stored != 0) {
-        const std::uint32_t got = crc32(d, pos);
-        if (got != stored) {
-          char buf[96];
-          std::snprintf(buf, sizeof buf, "data section CRC mismatch (stored %08x, computed %08x)", stored, got);
-          return Status::error(buf);
-        }
+      if (stored != 0 && stored != crc_before) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "data section CRC mismatch (stored %08x, computed %08x)", stored, crc_before);
+        return Status::error(buf);
       }
       data_end = true;
       break;
     } else if (r->op == Opcode::kChunk) {
       ChunkInfo info;
-      const std::size_t before = file.messages.size();
-      if (auto s = read_chunk(*r, file, options.messages || !complete, info); !s.ok()) {
+      Statistics in_chunk;
+      const MessageCallback counting = [&](const MessageView& m) -> Status {
+        count(in_chunk, m.channel_id, m.log_time);
+        return on_message ? (*on_message)(m) : Status{};
+      };
+      // On recovery the chunk's messages are delivered only once it is whole.
+      if (auto s = read_chunk(*r, file, &counting, info, records); !s.ok()) {
         if (complete) return s;
-        file.messages.resize(before);
         file.recovered = true;
         file.recovery_note = "no footer (truncated file); stopped " + at(pos) + ": " + s.message;
         break;
       }
+      if (records.capacity() > (64u << 20)) std::vector<std::uint8_t>().swap(records);
+      file.chunk_compressed_bytes += info.compressed_size;
+      file.chunk_uncompressed_bytes += info.uncompressed_size;
+      ++file.chunk_compressions[info.compression.empty() ? "none" : info.compression];
       ChunkIndex ci;
       ci.message_start_time = info.start;
       ci.message_end_time = info.end;
@@ -788,15 +995,17 @@ Result<File> read(const std::uint8_t* d, std::size_t size, const ReadOptions& op
       ci.compression = info.compression;
       ci.compressed_size = info.compressed_size;
       ci.uncompressed_size = info.uncompressed_size;
-      scanned_chunks.push_back(ci);
+      file.chunk_indexes.push_back(ci);
       ++computed.chunk_count;
-      for (std::size_t i = before; i < file.messages.size(); ++i) {
-        const auto& m = file.messages[i];
-        if (computed.message_count == 0) computed.message_start_time = computed.message_end_time = m.log_time;
-        ++computed.message_count;
-        computed.message_start_time = std::min(computed.message_start_time, m.log_time);
-        computed.message_end_time = std::max(computed.message_end_time, m.log_time);
-        ++computed.channel_message_counts[m.channel_id];
+      if (in_chunk.message_count > 0) {
+        if (computed.message_count == 0) {
+          computed.message_start_time = in_chunk.message_start_time;
+          computed.message_end_time = in_chunk.message_end_time;
+        }
+        computed.message_count += in_chunk.message_count;
+        computed.message_start_time = std::min(computed.message_start_time, in_chunk.message_start_time);
+        computed.message_end_time = std::max(computed.message_end_time, in_chunk.message_end_time);
+        for (const auto& [ch, n] : in_chunk.channel_message_counts) computed.channel_message_counts[ch] += n;
       }
     } else if (r->op == Opcode::kSchema || r->op == Opcode::kChannel) {
       In s(r->body, r->length, std::string(r->op == Opcode::kSchema ? "schema" : "channel") + " record " + at(pos));
@@ -810,20 +1019,11 @@ Result<File> read(const std::uint8_t* d, std::size_t size, const ReadOptions& op
         file.channels[ch->id] = *ch;
       }
     } else if (r->op == Opcode::kMessage) {
-      In m(r->body, r->length, "message " + at(pos));
-      Message msg;
-      msg.channel_id = m.u16();
-      msg.sequence = m.u32();
-      msg.log_time = m.u64();
-      msg.publish_time = m.u64();
-      msg.data = m.raw(m.left());
-      if (!m.ok()) return Status::error(m.error());
-      if (computed.message_count == 0) computed.message_start_time = computed.message_end_time = msg.log_time;
-      ++computed.message_count;
-      computed.message_start_time = std::min(computed.message_start_time, msg.log_time);
-      computed.message_end_time = std::max(computed.message_end_time, msg.log_time);
-      ++computed.channel_message_counts[msg.channel_id];
-      if (options.messages || !complete) file.messages.push_back(std::move(msg));
+      auto msg = parse_message(*r, "message " + at(pos));
+      if (!msg) return msg.status();
+      count(computed, msg->channel_id, msg->log_time);
+      if (on_message)
+        if (auto s = (*on_message)(*msg); !s.ok()) return s;
     } else if (r->op == Opcode::kFooter || r->op == Opcode::kHeader) {
       return Status::error("unexpected " + std::string(r->op == Opcode::kFooter ? "Footer" : "Header") +
                            " record in the data section " + at(pos));
@@ -838,85 +1038,153 @@ Result<File> read(const std::uint8_t* d, std::size_t size, const ReadOptions& op
     file.recovered = true;
     file.recovery_note = "no footer (truncated file)";
   }
-
-  if (complete && summary_start != 0) {
-    // Parse the summary section and check it against the data section.
-    std::uint64_t p = summary_start;
-    const std::uint64_t end = summary_offset_start != 0 ? summary_offset_start : footer_at;
-    bool have_stats = false;
-    while (p < end) {
-      auto r = record_at(d, end, p, why);
-      if (!r) return Status::error("summary: " + why);
-      const std::string where = "summary record " + at(p);
-      In in(r->body, r->length, where);
-      if (r->op == Opcode::kSchema) {
-        auto s = parse_schema(in);
-        if (!s) return s.status();
-        file.schemas[s->id] = *s;
-      } else if (r->op == Opcode::kChannel) {
-        auto c = parse_channel(in);
-        if (!c) return c.status();
-        file.channels[c->id] = *c;
-      } else if (r->op == Opcode::kStatistics) {
-        Statistics& s = file.statistics;
-        s.message_count = in.u64();
-        s.schema_count = in.u16();
-        s.channel_count = in.u32();
-        s.attachment_count = in.u32();
-        s.metadata_count = in.u32();
-        s.chunk_count = in.u32();
-        s.message_start_time = in.u64();
-        s.message_end_time = in.u64();
-        auto m = parse_u16_u64_map(in);
-        if (!m) return m.status();
-        s.channel_message_counts = *m;
-        have_stats = true;
-      } else if (r->op == Opcode::kChunkIndex) {
-        ChunkIndex c;
-        c.message_start_time = in.u64();
-        c.message_end_time = in.u64();
-        c.chunk_start_offset = in.u64();
-        c.chunk_length = in.u64();
-        auto m = parse_u16_u64_map(in);
-        if (!m) return m.status();
-        c.message_index_offsets = *m;
-        c.message_index_length = in.u64();
-        c.compression = in.str();
-        c.compressed_size = in.u64();
-        c.uncompressed_size = in.u64();
-        if (!in.ok()) return Status::error(in.error());
-        if (c.chunk_start_offset + c.chunk_length > summary_start ||
-            d[c.chunk_start_offset] != static_cast<std::uint8_t>(Opcode::kChunk))
-          return Status::error(where + ": chunk index points " + at(c.chunk_start_offset) +
-                               ", where there is no chunk");
-        file.chunk_indexes.push_back(c);
-      }
-      if (!in.ok()) return Status::error(in.error());
-      p = r->offset + 9 + r->length;
-    }
-    if (have_stats && options.messages && file.statistics.message_count != computed.message_count)
-      return Status::error("summary statistics count " + std::to_string(file.statistics.message_count) +
+  if (complete && footer->summary_start != 0) {
+    if (have_stats && summary_file.statistics.message_count != computed.message_count)
+      return Status::error("summary statistics count " + std::to_string(summary_file.statistics.message_count) +
                            " messages, the data section holds " + std::to_string(computed.message_count));
-    if (!have_stats) file.statistics = computed;
+    // The summary's chunk indexes (with message index offsets) win.
+    File s;
+    bool st = false;
+    if (auto status = read_summary(src, *footer, s, st); !status.ok()) return status;
+    file.chunk_indexes = std::move(s.chunk_indexes);
+    file.statistics = have_stats ? summary_file.statistics : computed;
     file.has_summary = true;
   } else {
-    file.chunk_indexes = scanned_chunks;
     file.statistics = computed;
     file.statistics.schema_count = static_cast<std::uint16_t>(file.schemas.size());
     file.statistics.channel_count = static_cast<std::uint32_t>(file.channels.size());
   }
-  if (!options.messages) file.messages.clear();
+  return file;
+}
+
+}  // namespace
+
+Result<File> read(const std::uint8_t* d, std::size_t size, const ReadOptions& options) {
+  MemorySource src(d, size);
+  std::vector<Message> messages;
+  const MessageCallback keep = [&](const MessageView& m) -> Status {
+    messages.push_back(to_message(m));
+    return {};
+  };
+  auto file = scan(src, options, options.messages ? &keep : nullptr);
+  if (!file) return file;
+  file->messages = std::move(messages);
   return file;
 }
 
 Result<File> read_file(const std::string& path, const ReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::error("cannot open " + path + ": " + std::strerror(errno));
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return Status::error("cannot read " + path);
-  auto r = read(bytes, options);
-  if (!r) return Status::error(path + ": " + r.error());
-  return r;
+  FileSource src;
+  if (auto s = src.open(path); !s.ok()) return s;
+  std::vector<Message> messages;
+  const MessageCallback keep = [&](const MessageView& m) -> Status {
+    messages.push_back(to_message(m));
+    return {};
+  };
+  auto file = scan(src, options, options.messages ? &keep : nullptr);
+  if (!file) return Status::error(path + ": " + file.error());
+  file->messages = std::move(messages);
+  return file;
+}
+
+Result<File> scan_file(const std::string& path, const MessageCallback& on_message, const ReadOptions& options) {
+  FileSource src;
+  if (auto s = src.open(path); !s.ok()) return s;
+  auto file = scan(src, options, on_message ? &on_message : nullptr);
+  if (!file) return Status::error(path + ": " + file.error());
+  return file;
+}
+
+Message to_message(const MessageView& m) {
+  Message out;
+  out.channel_id = m.channel_id;
+  out.sequence = m.sequence;
+  out.log_time = m.log_time;
+  out.publish_time = m.publish_time;
+  out.data.assign(reinterpret_cast<const char*>(m.data), m.size);
+  return out;
+}
+
+// ---------------------------------------------------------------- Reader
+
+struct Reader::Impl {
+  FileSource src;
+  std::string path;
+  std::vector<std::uint8_t> records;
+  std::vector<Message> chunk;  // the current chunk's messages, log-time order
+  std::size_t next_in_chunk = 0;
+  std::size_t next_chunk = 0;
+  std::vector<const ChunkIndex*> order;  // chunks by start time
+};
+
+Reader::Reader() : impl_(std::make_unique<Impl>()) {}
+Reader::~Reader() = default;
+Reader::Reader(Reader&&) noexcept = default;
+Reader& Reader::operator=(Reader&&) noexcept = default;
+
+Status Reader::open(const std::string& path, const ReadOptions& options) {
+  impl_ = std::make_unique<Impl>();
+  impl_->path = path;
+  if (auto s = impl_->src.open(path); !s.ok()) return s;
+  auto fail = [&](const Status& s) { return Status::error(path + ": " + s.message); };
+  auto footer = read_footer(impl_->src);
+  if (!footer) return fail(footer.status());
+  file_ = File{};
+  file_.file_size = impl_->src.size();
+  bool have_stats = false;
+  if (footer->complete && footer->summary_start != 0) {
+    if (auto s = read_header(impl_->src, file_); !s.ok()) return fail(s);
+    if (auto s = read_summary(impl_->src, *footer, file_, have_stats); !s.ok()) return fail(s);
+    for (const auto& c : file_.chunk_indexes) {
+      file_.chunk_compressed_bytes += c.compressed_size;
+      file_.chunk_uncompressed_bytes += c.uncompressed_size;
+      ++file_.chunk_compressions[c.compression.empty() ? "none" : c.compression];
+    }
+  }
+  if (!file_.has_summary || !have_stats) {
+    // No summary (a killed recorder): scan chunk by chunk for schemas,
+    // channels, chunks and statistics, keeping no message.
+    auto scanned = scan(impl_->src, options, nullptr);
+    if (!scanned) return fail(scanned.status());
+    file_ = std::move(*scanned);
+  }
+  rewind();
+  return {};
+}
+
+void Reader::rewind() {
+  impl_->order.clear();
+  for (const auto& c : file_.chunk_indexes) impl_->order.push_back(&c);
+  std::stable_sort(impl_->order.begin(), impl_->order.end(), [](const ChunkIndex* a, const ChunkIndex* b) {
+    return a->message_start_time < b->message_start_time;
+  });
+  impl_->chunk.clear();
+  impl_->next_in_chunk = 0;
+  impl_->next_chunk = 0;
+}
+
+Result<bool> Reader::next(Message& out) {
+  auto& m = *impl_;
+  while (m.next_in_chunk >= m.chunk.size()) {
+    if (m.next_chunk >= m.order.size()) return false;
+    const ChunkIndex& c = *m.order[m.next_chunk++];
+    m.chunk.clear();
+    m.next_in_chunk = 0;
+    std::string why;
+    auto r = record_at(m.src, c.chunk_start_offset + c.chunk_length, c.chunk_start_offset, why);
+    if (!r || r->op != Opcode::kChunk) return Status::error(m.path + ": chunk " + at(c.chunk_start_offset) + ": " + why);
+    ChunkInfo info;
+    const MessageCallback keep = [&](const MessageView& v) -> Status {
+      m.chunk.push_back(to_message(v));
+      return {};
+    };
+    if (auto s = read_chunk(*r, file_, &keep, info, m.records); !s.ok()) return Status::error(m.path + ": " + s.message);
+    if (m.records.capacity() > (64u << 20)) std::vector<std::uint8_t>().swap(m.records);
+    m.src.trim();
+    std::stable_sort(m.chunk.begin(), m.chunk.end(),
+                     [](const Message& a, const Message& b) { return a.log_time < b.log_time; });
+  }
+  out = std::move(m.chunk[m.next_in_chunk++]);
+  return true;
 }
 
 }  // namespace pomnet::mcap

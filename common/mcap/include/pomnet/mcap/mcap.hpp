@@ -19,10 +19,19 @@
 //   w.write(cid, sequence, log_time_ns, publish_time_ns, bytes, size);
 //   w.close();
 //   auto file = mcap::read(sink.data());   // validates CRCs and lengths
+//
+// Reading a file without holding it in memory:
+//   mcap::scan_file(path, [](const mcap::MessageView& m) { ...; return Status{}; });
+//       validates the whole file record by record, one chunk in memory;
+//   mcap::Reader r; r.open(path);  r.next(message) ...
+//       summary only (or a chunk-by-chunk scan of a recovered file), then
+//       messages one decompressed chunk at a time, chunks by start time.
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -239,6 +248,20 @@ struct File {
   std::map<std::string, std::uint64_t> chunk_compressions;  // compression -> chunk count
 };
 
+// A message as the reader sees it: data points into the reader's buffer and
+// is valid only during the callback.
+struct MessageView {
+  std::uint16_t channel_id = 0;
+  std::uint32_t sequence = 0;
+  std::uint64_t log_time = 0;
+  std::uint64_t publish_time = 0;
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+};
+Message to_message(const MessageView& m);
+// A non-ok Status ends the scan with that error.
+using MessageCallback = std::function<Status(const MessageView&)>;
+
 // Reads and validates a whole file in memory: magic, record lengths, chunk
 // CRCs, data-section CRC, summary CRC, summary vs data. A file without a
 // complete footer (truncated) is recovered up to its last complete chunk
@@ -248,5 +271,37 @@ inline Result<File> read(const std::vector<std::uint8_t>& bytes, const ReadOptio
   return read(bytes.data(), bytes.size(), options);
 }
 Result<File> read_file(const std::string& path, const ReadOptions& options = {});
+
+// The same validation as read_file, reading the file with pread(2) one record
+// (one chunk) at a time: memory stays bounded by the largest chunk whatever
+// the file size. Every message goes to on_message in file order (of a
+// recovered file: only those of whole chunks); the File returned has no
+// messages. options.messages is ignored.
+Result<File> scan_file(const std::string& path, const MessageCallback& on_message, const ReadOptions& options = {});
+
+// Pull reader for playback. open() reads the header and summary only (a file
+// without summary is scanned once, chunk by chunk, keeping no message);
+// next() then decompresses one chunk at a time, chunks in order of their
+// start time and each chunk's messages in log-time order (stable). Messages
+// outside chunks (pomnet never writes them) are not seen by next().
+class Reader {
+ public:
+  Reader();
+  ~Reader();
+  Reader(Reader&&) noexcept;
+  Reader& operator=(Reader&&) noexcept;
+  Status open(const std::string& path, const ReadOptions& options = {});
+  // Schemas, channels, chunk indexes, statistics, state; no messages.
+  const File& file() const { return file_; }
+  // The next message; false at the end. Errors name the file and offset.
+  Result<bool> next(Message& out);
+  // Back to the first message.
+  void rewind();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  File file_;
+};
 
 }  // namespace pomnet::mcap
