@@ -17,12 +17,14 @@
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/shutdown.hpp"
 #include "pomnet/fusion/offline.hpp"
+#include "pomnet/fusion/offline_mcap.hpp"
 #include "pomnet/fusion/server.hpp"
 
 namespace {
 
 constexpr const char* kUsage = R"(usage: pomnet-fusion-server --room FILE [--room FILE ...] [options]
        pomnet-fusion-server --offline --room FILE --sim-dir DIR --estimates OUT.csv [options]
+       pomnet-fusion-server --offline --room FILE --mcap REC.mcap --estimates OUT.csv [options]
 
 Aligns the silhouettes of each room's cameras by capture time, takes each UWB
 tag's reading nearest the frame set's time, solves POM with the UWB term and
@@ -50,6 +52,9 @@ Offline mode (no DDS; deterministic, byte-identical output on every run):
                         (what pomnet-edge-camera --write-masks writes); overrides --sim-dir
   --frame-times FILE    CSV frame,time_ns (overrides --sim-dir)
   --uwb FILE            UWB log CSV tag,time_ns,x,y,z,sigma (overrides --sim-dir)
+  --mcap FILE           a `pomnet record` recording instead: the room's silhouettes and
+                        UWB readings, in log-time order, arrival = log time; re-solve it
+                        with other options (--no-uwb, --solver, ...)
   --estimates FILE      where to write the detections CSV (frame,time_ns,x,y,p,tag)
 
 Other:
@@ -73,7 +78,7 @@ struct Args {
   std::optional<double> duration_s;
   spdlog::level::level_enum log_level = spdlog::level::info;
   bool offline = false;
-  std::string sim_dir, masks, frame_times, uwb, estimates;
+  std::string sim_dir, masks, frame_times, uwb, estimates, mcap;
 };
 
 // Returns 0 to go on, otherwise the exit code.
@@ -130,6 +135,8 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       a.uwb = value;
     } else if (arg == "--estimates") {
       a.estimates = value;
+    } else if (arg == "--mcap") {
+      a.mcap = value;
     } else {
       return usage_error("unknown option '" + std::string(arg) + "'");
     }
@@ -165,8 +172,8 @@ int run_offline(const Args& a, const pomnet::config::Room& room) {
   input.frame_times = !a.frame_times.empty() ? std::filesystem::path(a.frame_times) : sim / "frames.csv";
   if (!a.uwb.empty()) input.uwb_log = a.uwb;
   else if (!a.sim_dir.empty() && std::filesystem::exists(sim / "uwb.csv")) input.uwb_log = sim / "uwb.csv";
-  if (a.sim_dir.empty() && (a.masks.empty() || a.frame_times.empty()))
-    return usage_error("--offline needs --sim-dir, or --masks and --frame-times");
+  if (a.mcap.empty() && a.sim_dir.empty() && (a.masks.empty() || a.frame_times.empty()))
+    return usage_error("--offline needs --mcap, --sim-dir, or --masks and --frame-times");
   if (a.estimates.empty()) return usage_error("--offline needs --estimates FILE");
 
   pomnet::dds::StatusRegistry status;
@@ -180,7 +187,8 @@ int run_offline(const Args& a, const pomnet::config::Room& room) {
     std::fprintf(stderr, "pomnet-fusion-server: %s: cannot write\n", a.estimates.c_str());
     return 1;
   }
-  const auto summary = pomnet::fusion::run_offline(**fusion, input, out);
+  const auto summary = a.mcap.empty() ? pomnet::fusion::run_offline(**fusion, input, out)
+                                      : pomnet::fusion::run_offline_mcap(**fusion, room.id(), a.mcap, out);
   if (!summary) {
     std::fprintf(stderr, "pomnet-fusion-server: %s\n", summary.error().c_str());
     return 1;

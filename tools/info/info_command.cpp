@@ -16,6 +16,7 @@ constexpr const char* kHelp =
     "count, rate and size; file size and compression; whether the file is complete\n"
     "(summary present) or was recovered (no summary: a killed recorder). Validates\n"
     "CRCs and record lengths; a corrupt file gives a clear error and exit 1.\n"
+    "The file is read chunk by chunk: memory stays bounded whatever its size.\n"
     "  -h, --help   this text\n";
 
 std::string utc(std::uint64_t ns) {
@@ -40,7 +41,12 @@ std::string size_text(double bytes) {
 }
 
 int info_one(const std::string& path) {
-  auto file = mcap::read_file(path);
+  // Streamed: one chunk in memory at a time, whatever the file size.
+  std::map<std::uint16_t, std::uint64_t> bytes;
+  auto file = mcap::scan_file(path, [&bytes](const mcap::MessageView& m) {
+    bytes[m.channel_id] += m.size;
+    return Status{};
+  });
   if (!file) {
     std::fprintf(stderr, "pomnet info: %s\n", file.error().c_str());
     return 1;
@@ -65,8 +71,6 @@ int info_one(const std::string& path) {
   std::printf("Chunks:            %zu (%s); %s compressed, %s uncompressed\n", f.chunk_indexes.size(),
               comp.empty() ? "none" : comp.c_str(), size_text(static_cast<double>(f.chunk_compressed_bytes)).c_str(),
               size_text(static_cast<double>(f.chunk_uncompressed_bytes)).c_str());
-  std::map<std::uint16_t, std::uint64_t> bytes;
-  for (const auto& m : f.messages) bytes[m.channel_id] += m.data.size();
   std::printf("Channels:          %zu\n", f.channels.size());
   std::printf("  %-4s %-22s %-22s %-12s %10s %10s %12s\n", "id", "topic", "type", "room", "messages", "rate Hz",
               "bytes");

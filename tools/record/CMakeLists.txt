@@ -1,6 +1,7 @@
 # pomnet record, and what replay and info share with it (pomnet_record_common):
 # the IDL text of each type as its MCAP schema, CDR (de)serialization with the
-# generated PubSubTypes, the topic table.
+# generated PubSubTypes, the topic table, the option parser, and the pure
+# playback parts (time specs, playback clock, lateness histogram).
 
 # Each IDL file's text, embedded at build time (reconfigures when one changes).
 set(_idl_inc ${CMAKE_CURRENT_BINARY_DIR}/generated/pomnet/record/idl_schemas.inc)
@@ -14,11 +15,19 @@ endforeach()
 file(WRITE ${_idl_inc}.tmp "${_idl_content}")
 configure_file(${_idl_inc}.tmp ${_idl_inc} COPYONLY)
 
-add_library(pomnet_record_common STATIC record_common.cpp)
+add_library(pomnet_record_common STATIC record_common.cpp option_parser.cpp playback.cpp)
 target_include_directories(pomnet_record_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pomnet_record_common PUBLIC pomnet::dds pomnet::mcap PRIVATE pomnet_warnings)
 
+# The Foxglove schemas (proto/foxglove/*.proto): pomnet_foxglove_proto.
+add_subdirectory(proto)
+
+# OccupancyMap / Detections -> foxglove.Grid / foxglove.SceneUpdate.
+add_library(pomnet_record_foxglove STATIC foxglove.cpp)
+target_include_directories(pomnet_record_foxglove PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pomnet_record_foxglove PUBLIC pomnet::idl PRIVATE pomnet_foxglove_proto pomnet_warnings)
+
 add_library(pomnet_tool_record STATIC record_command.cpp)
 target_link_libraries(pomnet_tool_record PUBLIC pomnet_tool_headers
-  PRIVATE pomnet_record_common pomnet_warnings)
+  PRIVATE pomnet_record_common pomnet_record_foxglove pomnet_warnings)

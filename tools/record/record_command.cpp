@@ -25,30 +25,13 @@
 #include "pomnet/dds/shutdown.hpp"
 #include "pomnet/dds/status_reporter.hpp"
 #include "pomnet/mcap/mcap.hpp"
+#include "pomnet/record/foxglove.hpp"
+#include "pomnet/record/option_parser.hpp"
 #include "pomnet/record/record_common.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace pomnet::tools {
 namespace {
-
-constexpr const char* kHelp =
-    "usage: pomnet record [options]\n"
-    "Records pomnet DDS topics into MCAP files (schemas: the IDL text, omgidl;\n"
-    "messages: the CDR bytes as sent; log time = receive time, publish time =\n"
-    "the sample's capture/set time). SIGINT/SIGTERM ends the file cleanly.\n"
-    "  --out FILE.mcap        output (default pomnet_YYYYmmdd_HHMMSS.mcap); with a split,\n"
-    "                         FILE_000.mcap, FILE_001.mcap, ...\n"
-    "  --topics a,b           topics to record (default all: pomnet/silhouettes,\n"
-    "                         pomnet/uwb, pomnet/occupancy, pomnet/detections, pomnet/status)\n"
-    "  --rooms r1,r2|*        rooms (DDS partitions pomnet.room.<id>) to record (default *)\n"
-    "  --compression C        zstd (default), lz4 or none, per chunk\n"
-    "  --chunk-size KB        uncompressed chunk size (default 4096)\n"
-    "  --split-size MB        start a new file when this one reaches MB\n"
-    "  --split-duration S     start a new file every S seconds of log time\n"
-    "  --duration S           stop after S seconds (default: until SIGINT/SIGTERM)\n"
-    "  --queue-size MB        memory for samples waiting to be written (default 256);\n"
-    "                         beyond it samples are dropped and counted\n"
-    "  --quiet                no progress line\n";
 
 struct Options {
   std::string out;
@@ -61,16 +44,9 @@ struct Options {
   double duration_s = 0;
   std::size_t queue_bytes = 256u << 20;
   bool quiet = false;
+  bool foxglove = false;
   dds::ParticipantOptions dds;
 };
-
-double parse_number(const std::string& opt, const char* value) {
-  char* end = nullptr;
-  const double v = std::strtod(value, &end);
-  if (end == value || *end != '\0' || !(v > 0))
-    throw std::invalid_argument(opt + ": expected a positive number, got \"" + value + "\"");
-  return v;
-}
 
 std::string default_out() {
   const std::time_t t = std::time(nullptr);
@@ -81,53 +57,58 @@ std::string default_out() {
   return buf;
 }
 
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (const int n = dds::parse_participant_option(argc, argv, i, o.dds); n > 0) {
-      i += n - 1;
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--topics") {
-      o.topics = record::split_list(value());
-      for (const auto& t : o.topics) {
-        bool known = false;
-        for (const auto& info : record::all_topics()) known |= info.topic == t;
-        if (!known) throw std::invalid_argument("--topics: unknown topic \"" + t + "\"");
-      }
-    } else if (a == "--rooms") {
-      o.rooms = record::split_list(value());
-      if (o.rooms.empty()) throw std::invalid_argument("--rooms: empty list");
-    } else if (a == "--compression") {
-      const std::string v = value();
-      auto c = mcap::parse_compression(v);
-      if (!c) throw std::invalid_argument("--compression: expected zstd, lz4 or none, got \"" + v + "\"");
-      o.compression = *c;
-    } else if (a == "--chunk-size") {
-      o.chunk_size = static_cast<std::size_t>(parse_number(a, value()) * 1024);
-    } else if (a == "--split-size") {
-      o.split_bytes = static_cast<std::uint64_t>(parse_number(a, value()) * 1024 * 1024);
-    } else if (a == "--split-duration") {
-      o.split_ns = seconds_to_ns(parse_number(a, value()));
-    } else if (a == "--duration") {
-      o.duration_s = parse_number(a, value());
-    } else if (a == "--queue-size") {
-      o.queue_bytes = static_cast<std::size_t>(parse_number(a, value()) * 1024 * 1024);
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else {
-      throw std::invalid_argument("unknown option \"" + a + "\" (see pomnet record --help)");
-    }
-  }
-  if (o.out.empty()) o.out = default_out();
-  if (o.topics.empty())
-    for (const auto& info : record::all_topics()) o.topics.emplace_back(info.topic);
-  return o;
+using record::OptionParser;
+
+// Builds the parser over `o`; --help is generated from the same table.
+OptionParser make_parser(Options& o) {
+  OptionParser p("pomnet record", "[options]",
+                 "Records pomnet DDS topics into MCAP files (schemas: the IDL text, omgidl;\n"
+                 "messages: the CDR bytes as sent; log time = receive time, publish time =\n"
+                 "the sample's capture/set time). SIGINT/SIGTERM ends the file cleanly.");
+  p.text("--out", "FILE.mcap",
+         "output (default pomnet_YYYYmmdd_HHMMSS.mcap); with a split,\nFILE_000.mcap, FILE_001.mcap, ...", o.out);
+  p.value("--topics", "a,b",
+          "topics to record (default all: pomnet/silhouettes,\npomnet/uwb, pomnet/occupancy, pomnet/detections, "
+          "pomnet/status)",
+          [&o](const std::string& v) {
+            o.topics = record::split_list(v);
+            for (const auto& t : o.topics) {
+              bool known = false;
+              for (const auto& info : record::all_topics()) known |= info.topic == t;
+              if (!known) throw std::invalid_argument("--topics: unknown topic \"" + t + "\"");
+            }
+          });
+  p.list("--rooms", "r1,r2|*", "rooms (DDS partitions pomnet.room.<id>) to record (default *)", o.rooms);
+  p.value("--compression", "C", "zstd (default), lz4 or none, per chunk", [&o](const std::string& v) {
+    auto c = mcap::parse_compression(v);
+    if (!c) throw std::invalid_argument("--compression: expected zstd, lz4 or none, got \"" + v + "\"");
+    o.compression = *c;
+  });
+  p.value("--chunk-size", "KB", "uncompressed chunk size (default 4096)", [&o](const std::string& v) {
+    o.chunk_size = static_cast<std::size_t>(record::parse_number("--chunk-size", v, OptionParser::kPositive) * 1024);
+  });
+  p.value("--split-size", "MB", "start a new file when this one reaches MB", [&o](const std::string& v) {
+    o.split_bytes =
+        static_cast<std::uint64_t>(record::parse_number("--split-size", v, OptionParser::kPositive) * 1024 * 1024);
+  });
+  p.value("--split-duration", "S", "start a new file every S seconds of log time", [&o](const std::string& v) {
+    o.split_ns = seconds_to_ns(record::parse_number("--split-duration", v, OptionParser::kPositive));
+  });
+  p.number("--duration", "S", "stop after S seconds (default: until SIGINT/SIGTERM)", o.duration_s);
+  p.value("--queue-size", "MB",
+          "memory for samples waiting to be written (default 256);\nbeyond it samples are dropped and counted",
+          [&o](const std::string& v) {
+            o.queue_bytes =
+                static_cast<std::size_t>(record::parse_number("--queue-size", v, OptionParser::kPositive) * 1024 * 1024);
+          });
+  p.flag("--foxglove",
+         "also write Foxglove view channels (protobuf): foxglove.Grid on\n" + std::string(record::kGridTopic) +
+             " per occupancy map, foxglove.SceneUpdate on\n" + std::string(record::kSceneTopic) +
+             " per detections (a cylinder and a tag label\nper person), per room",
+         o.foxglove);
+  p.flag("--quiet", "no progress line", o.quiet);
+  p.participant(o.dds);
+  return p;
 }
 
 struct Item {
@@ -187,8 +168,10 @@ class Output {
     const Status s = writer_->write(ch.id, ch.sequence++, item.log_time, item.publish_time,
                                     reinterpret_cast<const std::uint8_t*>(item.cdr.data()), item.cdr.size());
     if (s.ok()) bytes_ += item.cdr.size();
-    return s;
+    if (!s.ok() || !options_.foxglove) return s;
+    return write_foxglove(item);
   }
+  std::uint64_t foxglove_errors() const { return foxglove_errors_; }
   Status close_current() {
     if (!writer_) return {};
     Status s = writer_->close();
@@ -211,6 +194,43 @@ class Output {
     std::uint16_t id;
     std::uint32_t sequence = 0;
   };
+  // The Foxglove view of an occupancy map or detections sample, on its own
+  // protobuf channel (same log and publish time).
+  Status write_foxglove(const Item& item) {
+    std::string bytes;
+    std::string_view schema, topic;
+    if (item.topic->topic == dds::kOccupancyTopic) {
+      pomnet::OccupancyMap m;
+      if (!record::from_cdr(item.cdr, m)) return ++foxglove_errors_, Status{};
+      bytes = record::to_foxglove_grid(m);
+      schema = record::kGridSchemaName;
+      topic = record::kGridTopic;
+    } else if (item.topic->topic == dds::kDetectionsTopic) {
+      pomnet::Detections d;
+      if (!record::from_cdr(item.cdr, d)) return ++foxglove_errors_, Status{};
+      bytes = record::to_foxglove_scene_update(d);
+      schema = record::kSceneUpdateSchemaName;
+      topic = record::kSceneTopic;
+    } else {
+      return {};
+    }
+    const std::string key = "foxglove|" + std::string(topic) + "|" + item.room;
+    auto it = channels_.find(key);
+    if (it == channels_.end()) {
+      auto sit = schemas_.find(std::string(schema));
+      if (sit == schemas_.end()) {
+        const auto id = writer_->add_schema(
+            mcap::Schema{0, std::string(schema), "protobuf", record::foxglove_descriptor_set(schema)});
+        sit = schemas_.emplace(std::string(schema), id).first;
+      }
+      std::map<std::string, std::string> meta{{"room", item.room}, {"view_of", std::string(item.topic->topic)}};
+      const auto id = writer_->add_channel(mcap::Channel{0, sit->second, std::string(topic), "protobuf", meta});
+      it = channels_.emplace(key, ChannelState{id}).first;
+    }
+    auto& ch = it->second;
+    return writer_->write(ch.id, ch.sequence++, item.log_time, item.publish_time,
+                          reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  }
   bool should_split(const Item& item) const {
     if (options_.split_bytes > 0 && writer_->bytes_written() >= options_.split_bytes) return true;
     if (options_.split_ns > 0 && item.log_time >= file_start_ + static_cast<std::uint64_t>(options_.split_ns))
@@ -262,6 +282,7 @@ class Output {
   std::uint64_t file_start_ = 0;
   std::uint64_t total_messages_ = 0;
   std::uint64_t bytes_ = 0;
+  std::uint64_t foxglove_errors_ = 0;
 };
 
 const record::TopicInfo& topic_info(std::string_view topic) {
@@ -310,18 +331,17 @@ std::string host_name() {
 }  // namespace
 
 int run_record(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
-    if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
-      std::printf("%s%s", kHelp, dds::kParticipantOptionsHelp);
-      return 0;
-    }
   Options options;
   try {
-    options = parse(argc, argv);
+    auto parser = make_parser(options);
+    if (!parser.parse(argc, argv)) return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pomnet record: %s\n", e.what());
     return 2;
   }
+  if (options.out.empty()) options.out = default_out();
+  if (options.topics.empty())
+    for (const auto& info : record::all_topics()) options.topics.emplace_back(info.topic);
   auto& stop = dds::ShutdownSignal::install();
   dds::StatusRegistry registry("recording");
   Counters counters{registry.counter("received"), registry.counter("dropped_queue_full"),

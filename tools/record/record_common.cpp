@@ -1,5 +1,10 @@
 #include "pomnet/record/record_common.hpp"
 
+#include <cerrno>
+
+#include <sys/prctl.h>
+#include <time.h>
+
 #include <thread>
 
 namespace pomnet::record {
@@ -42,7 +47,18 @@ const std::vector<TopicInfo>& all_topics() {
 }
 
 void sleep_until_precise(std::chrono::steady_clock::time_point deadline, std::chrono::microseconds spin) {
-  std::this_thread::sleep_until(deadline - spin);
+  // Timer slack 1 ns (default 50 us) for this thread, once.
+  static thread_local const bool slack = [] { return prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL) == 0; }();
+  (void)slack;
+  const auto wake = deadline - spin;
+  if (std::chrono::steady_clock::now() < wake) {
+    // An absolute CLOCK_MONOTONIC sleep (steady_clock is CLOCK_MONOTONIC on
+    // Linux): no drift from computing a relative duration late.
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wake.time_since_epoch()).count();
+    timespec ts{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+  }
   while (std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
 }
 

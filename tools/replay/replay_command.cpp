@@ -1,12 +1,27 @@
 // pomnet replay FILE...: republishes recorded samples with their original
-// timing (log time relative to the first, scaled by --rate, absolute-deadline
-// sleeps so that error does not accumulate) and each topic's QoS class.
+// timing (log time relative to the window's start, scaled by --rate) and the
+// QoS that pomnet's readers expect (common/dds qos.hpp, per topic).
+//
+// Files are streamed: a decoder thread reads each file chunk by chunk
+// (pomnet::mcap::Reader), merges the files by log time, decodes each CDR
+// sample into its IDL type ahead of time and hands it over through a bounded
+// queue; the player thread only waits for the deadline and writes, so that
+// neither decoding nor allocation sits on the timing path.
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
-#include <cmath>
+#include <condition_variable>
+#include <csignal>
 #include <cstdio>
+#include <deque>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -15,93 +30,92 @@
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/partition.hpp"
+#include "pomnet/dds/qos.hpp"
 #include "pomnet/dds/shutdown.hpp"
 #include "pomnet/mcap/mcap.hpp"
+#include "pomnet/record/option_parser.hpp"
+#include "pomnet/record/playback.hpp"
 #include "pomnet/record/record_common.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace pomnet::tools {
 namespace {
 
-constexpr const char* kHelp =
-    "usage: pomnet replay FILE.mcap... [options]\n"
-    "Republishes recorded pomnet samples over DDS with their original timing and\n"
-    "QoS class, each in its room's partition (pomnet.room.<room>).\n"
-    "  --rate R               speed factor (default 1; 2 = twice as fast)\n"
-    "  --start S              skip the first S seconds (offset from the first message)\n"
-    "  --end S                stop at S seconds (offset from the first message)\n"
-    "  --topics a,b           only these topics (default all in the file)\n"
-    "  --loop                 start again at the end, until SIGINT/SIGTERM\n"
-    "  --partition-room ROOM  publish every room-scoped sample in ROOM's partition,\n"
-    "                         with its room field set to ROOM\n"
-    "  --wait S               wait up to S seconds for a subscriber before playing (default 1)\n"
-    "  --quiet                no progress line\n";
+using SteadyClock = std::chrono::steady_clock;
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch()).count();
+}
 
 struct Options {
   std::vector<std::string> files;
   double rate = 1.0;
-  double start_s = 0, end_s = -1;
+  std::optional<record::TimeSpec> start, end;
   std::vector<std::string> topics;
   bool loop = false;
+  bool paused = false;
+  bool no_keyboard = false;
   std::string room;
+  std::string partition;
   double wait_s = 1.0;
   bool quiet = false;
   dds::ParticipantOptions dds;
 };
 
-double number(const std::string& opt, const char* v, bool allow_zero) {
-  char* end = nullptr;
-  const double x = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !std::isfinite(x) || x < 0 || (!allow_zero && x == 0))
-    throw std::invalid_argument(opt + ": expected a " + (allow_zero ? "non-negative" : "positive") +
-                                " number, got \"" + v + "\"");
-  return x;
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
+record::OptionParser make_parser(Options& o) {
+  record::OptionParser p(
+      "pomnet replay", "FILE.mcap... [options]",
+      "Republishes recorded pomnet samples over DDS with their original timing and\n"
+      "the QoS of their topic, each in its room's partition (pomnet.room.<room>).\n"
+      "Files are read chunk by chunk (memory stays bounded) and merged by log time.\n"
+      "Keys, when stdin is a terminal: space pause/resume, s step one message\n"
+      "(pauses first when playing), q quit. A progress bar (position, percent,\n"
+      "rate) is drawn on stderr when it is a terminal.");
+  p.number("--rate", "R", "speed factor (default 1; 2 = twice as fast)", o.rate);
+  const auto time_opt = [](const char* name, std::optional<record::TimeSpec>& target) {
+    return [name, &target](const std::string& v) {
+      auto t = record::parse_time_spec(v);
+      if (!t) throw std::invalid_argument(std::string(name) + ": " + t.error());
+      target = *t;
     };
-    if (const int n = dds::parse_participant_option(argc, argv, i, o.dds); n > 0) {
-      i += n - 1;
-    } else if (a == "--rate") {
-      o.rate = number(a, value(), false);
-    } else if (a == "--start") {
-      o.start_s = number(a, value(), true);
-    } else if (a == "--end") {
-      o.end_s = number(a, value(), true);
-    } else if (a == "--topics") {
-      o.topics = record::split_list(value());
-    } else if (a == "--loop") {
-      o.loop = true;
-    } else if (a == "--partition-room") {
-      o.room = value();
-    } else if (a == "--wait") {
-      o.wait_s = number(a, value(), true);
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      throw std::invalid_argument("unknown option \"" + a + "\" (see pomnet replay --help)");
-    } else {
-      o.files.push_back(a);
-    }
-  }
-  if (o.files.empty()) throw std::invalid_argument("no file given (see pomnet replay --help)");
-  if (o.end_s >= 0 && o.end_s < o.start_s) throw std::invalid_argument("--end is before --start");
-  return o;
+  };
+  p.value("--start", "T",
+          "begin at T: an offset from the first message (12.5, 12.5s,\n250ms, 2m, 1h) or a UTC time "
+          "(2026-12-13T10:00:00Z,\n2026-12-13T11:00:00.5+01:00)",
+          time_opt("--start", o.start));
+  p.value("--end", "T", "stop at T (same forms as --start)", time_opt("--end", o.end));
+  p.list("--topics", "a,b", "only these topics (default all in the file)", o.topics);
+  p.flag("--loop", "start again at the end, until SIGINT/SIGTERM or q", o.loop);
+  p.flag("--paused", "start paused (space plays, s steps)", o.paused);
+  p.flag("--no-keyboard", "do not read keys even when stdin is a terminal", o.no_keyboard);
+  p.text("--partition-room", "ROOM",
+         "publish every room-scoped sample in ROOM's partition,\nwith its room field set to ROOM", o.room);
+  p.text("--partition", "NAME",
+         "publish every room-scoped sample in DDS partition NAME\n(room fields unchanged)", o.partition);
+  p.number("--wait", "S", "wait up to S seconds for a subscriber before playing (default 1)", o.wait_s,
+           record::OptionParser::kNonNegative);
+  p.flag("--quiet", "no progress bar", o.quiet);
+  p.positionals("FILE", o.files);
+  p.participant(o.dds);
+  return p;
 }
 
-// Publishes one channel's CDR messages as T.
+// ------------------------------------------------------------ publishers
+
+// A decoded sample, ready to write.
+class Prepared {
+ public:
+  virtual ~Prepared() = default;
+  virtual bool publish() = 0;
+};
+
 class ChannelPublisher {
  public:
   virtual ~ChannelPublisher() = default;
-  virtual bool publish(const std::string& cdr) = 0;
+  // Decodes (decoder thread); null when the bytes do not decode.
+  virtual std::unique_ptr<Prepared> prepare(const std::string& cdr) = 0;
   virtual int matched() const = 0;
-  virtual std::uint64_t failed() const = 0;
+  virtual std::uint64_t decode_errors() const = 0;
 };
 
 template <typename T>
@@ -109,96 +123,274 @@ class TypedPublisher final : public ChannelPublisher {
  public:
   TypedPublisher(dds::Participant& p, const std::string& partition, std::string room_override)
       : writer_(p, options(partition)), room_(std::move(room_override)) {}
-  bool publish(const std::string& cdr) override {
-    T sample;
-    if (!record::from_cdr(cdr, sample)) {
+  std::unique_ptr<Prepared> prepare(const std::string& cdr) override {
+    auto s = std::make_unique<Sample>(writer_);
+    if (!record::from_cdr(cdr, s->sample)) {
       ++decode_errors_;
-      return false;
+      return nullptr;
     }
     if constexpr (!std::is_same_v<T, pomnet::NodeStatus>) {
-      if (!room_.empty()) sample.room(room_);
+      if (!room_.empty()) s->sample.room(room_);
     }
-    return writer_.write(sample);
+    return s;
   }
   int matched() const override { return writer_.matched(); }
-  std::uint64_t failed() const override { return writer_.failed() + decode_errors_; }
+  std::uint64_t decode_errors() const override { return decode_errors_.load(); }
 
  private:
+  struct Sample final : Prepared {
+    explicit Sample(dds::Writer<T>& w) : writer(w) {}
+    bool publish() override { return writer.write(sample); }
+    dds::Writer<T>& writer;
+    T sample;
+  };
   static dds::WriterOptions options(const std::string& partition) {
     dds::WriterOptions o;
     if (!partition.empty()) o.partitions = {partition};
+    // The QoS pomnet's readers expect for this topic (reliability,
+    // durability, ownership, liveliness), from common/dds: never its own.
+    o.qos = dds::default_writer_qos<T>();
     return o;
   }
   dds::Writer<T> writer_;
   std::string room_;
-  std::uint64_t decode_errors_ = 0;
+  std::atomic<std::uint64_t> decode_errors_{0};
 };
 
-std::unique_ptr<ChannelPublisher> make_publisher(dds::Participant& p, const std::string& type,
-                                                 const std::string& room, const std::string& override_room) {
-  const std::string r = override_room.empty() ? room : override_room;
-  const std::string part = dds::partition_for_room(r);
-  if (type == dds::kSilhouetteType) return std::make_unique<TypedPublisher<pomnet::Silhouette>>(p, part, override_room);
-  if (type == dds::kUwbReadingType) return std::make_unique<TypedPublisher<pomnet::UwbReading>>(p, part, override_room);
-  if (type == dds::kOccupancyMapType)
-    return std::make_unique<TypedPublisher<pomnet::OccupancyMap>>(p, part, override_room);
-  if (type == dds::kDetectionsType) return std::make_unique<TypedPublisher<pomnet::Detections>>(p, part, override_room);
+std::unique_ptr<ChannelPublisher> make_publisher(dds::Participant& p, const std::string& type, const std::string& room,
+                                                 const Options& o) {
+  const std::string part = !o.partition.empty() ? o.partition : dds::partition_for_room(o.room.empty() ? room : o.room);
+  if (type == dds::kSilhouetteType) return std::make_unique<TypedPublisher<pomnet::Silhouette>>(p, part, o.room);
+  if (type == dds::kUwbReadingType) return std::make_unique<TypedPublisher<pomnet::UwbReading>>(p, part, o.room);
+  if (type == dds::kOccupancyMapType) return std::make_unique<TypedPublisher<pomnet::OccupancyMap>>(p, part, o.room);
+  if (type == dds::kDetectionsType) return std::make_unique<TypedPublisher<pomnet::Detections>>(p, part, o.room);
   if (type == dds::kNodeStatusType) return std::make_unique<TypedPublisher<pomnet::NodeStatus>>(p, "", "");
   return nullptr;
 }
 
+// ------------------------------------------------------------ decode ahead
+
 struct Entry {
-  std::uint64_t log_time;
-  ChannelPublisher* publisher;
-  const std::string* cdr;
+  enum Kind { kSample, kRoundStart, kEnd } kind = kSample;
+  std::uint64_t log_time = 0;
+  std::unique_ptr<Prepared> sample;
+  std::size_t bytes = 0;
+};
+
+// Bounded by count and bytes; the decoder blocks when it is full.
+class EntryQueue {
+ public:
+  void push(Entry e, const std::atomic<bool>& cancel) {
+    std::unique_lock lock(mutex_);
+    not_full_.wait(lock, [&] { return cancel.load() || (items_.size() < kMaxItems && bytes_ < kMaxBytes); });
+    if (cancel.load()) return;
+    bytes_ += e.bytes;
+    items_.push_back(std::move(e));
+    not_empty_.notify_one();
+  }
+  Entry pop() {
+    std::unique_lock lock(mutex_);
+    not_empty_.wait(lock, [&] { return !items_.empty(); });
+    Entry e = std::move(items_.front());
+    items_.pop_front();
+    bytes_ -= e.bytes;
+    not_full_.notify_one();
+    return e;
+  }
+  void wake_all() {
+    std::lock_guard lock(mutex_);
+    not_full_.notify_all();
+  }
+
+ private:
+  static constexpr std::size_t kMaxItems = 4096;
+  static constexpr std::size_t kMaxBytes = 64u << 20;
+  std::mutex mutex_;
+  std::condition_variable not_full_, not_empty_;
+  std::deque<Entry> items_;
+  std::size_t bytes_ = 0;
+};
+
+struct Cursor {
+  mcap::Reader reader;
+  std::map<std::uint16_t, ChannelPublisher*> by_channel;
+  mcap::Message head;
+  bool has = false;
+};
+
+class Decoder {
+ public:
+  Decoder(std::vector<Cursor>& cursors, std::uint64_t begin, std::uint64_t end, bool loop, EntryQueue& queue)
+      : cursors_(cursors), begin_(begin), end_(end), loop_(loop), queue_(queue) {}
+  ~Decoder() { stop(); }
+  void start() { thread_ = std::thread([this] { run(); }); }
+  void stop() {
+    cancel_ = true;
+    queue_.wake_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  std::uint64_t skipped() const { return skipped_; }
+  const std::string& error() const { return error_; }  // read after the kEnd entry
+
+ private:
+  bool advance(Cursor& c) {
+    while (true) {
+      auto more = c.reader.next(c.head);
+      if (!more) {
+        error_ = more.error();
+        return c.has = false;
+      }
+      if (!*more || c.head.log_time > end_) return c.has = false;
+      if (c.head.log_time < begin_) continue;
+      if (!c.by_channel.count(c.head.channel_id)) {
+        ++skipped_;
+        continue;
+      }
+      return c.has = true;
+    }
+  }
+  void run() {
+    do {
+      for (auto& c : cursors_) {
+        c.reader.seek(begin_);
+        advance(c);
+      }
+      queue_.push(Entry{Entry::kRoundStart, 0, nullptr, 0}, cancel_);
+      while (!cancel_ && error_.empty()) {
+        Cursor* next = nullptr;
+        for (auto& c : cursors_)
+          if (c.has && (!next || c.head.log_time < next->head.log_time)) next = &c;
+        if (!next) break;
+        auto sample = next->by_channel[next->head.channel_id]->prepare(next->head.data);
+        if (sample)  // else counted by the publisher
+          queue_.push(Entry{Entry::kSample, next->head.log_time, std::move(sample), next->head.data.size()}, cancel_);
+        advance(*next);
+      }
+    } while (loop_ && !cancel_ && error_.empty());
+    queue_.push(Entry{Entry::kEnd, 0, nullptr, 0}, cancel_);
+  }
+
+  std::vector<Cursor>& cursors_;
+  std::uint64_t begin_, end_;
+  bool loop_;
+  EntryQueue& queue_;
+  std::thread thread_;
+  std::atomic<bool> cancel_{false};
+  std::uint64_t skipped_ = 0;
+  std::string error_;
+};
+
+// ------------------------------------------------------------ terminal
+
+// Raw (non-canonical, no echo) stdin while replaying, restored on exit, on
+// SIGINT/SIGTERM (the normal way out) and on fatal signals.
+termios g_saved_termios{};
+volatile std::sig_atomic_t g_termios_saved = 0;
+
+void restore_terminal() {
+  if (g_termios_saved) tcsetattr(STDIN_FILENO, TCSANOW, &g_saved_termios);
+}
+
+extern "C" void restore_and_reraise(int sig) {
+  restore_terminal();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+class Keyboard {
+ public:
+  explicit Keyboard(bool wanted) {
+    if (!wanted || !isatty(STDIN_FILENO) || tcgetattr(STDIN_FILENO, &g_saved_termios) != 0) return;
+    g_termios_saved = 1;
+    termios raw = g_saved_termios;
+    raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));  // ISIG stays: Ctrl-C is still SIGINT
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    if (tcsetattr(STDIN_FILENO, TCSANOW, &raw) != 0) {
+      g_termios_saved = 0;
+      return;
+    }
+    std::atexit(restore_terminal);
+    for (int sig : {SIGHUP, SIGQUIT, SIGABRT, SIGSEGV, SIGBUS, SIGFPE}) std::signal(sig, restore_and_reraise);
+    enabled_ = true;
+  }
+  ~Keyboard() { restore_terminal(); }
+  Keyboard(const Keyboard&) = delete;
+  Keyboard& operator=(const Keyboard&) = delete;
+  bool enabled() const { return enabled_; }
+  // A key, waiting up to timeout_ms; 0 when none.
+  char key(int timeout_ms) {
+    if (!enabled_) {
+      if (timeout_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
+      return 0;
+    }
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    if (::poll(&p, 1, timeout_ms) <= 0) return 0;
+    char c = 0;
+    return ::read(STDIN_FILENO, &c, 1) == 1 ? c : 0;
+  }
+
+ private:
+  bool enabled_ = false;
 };
 
 }  // namespace
 
 int run_replay(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
-    if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
-      std::printf("%s%s", kHelp, dds::kParticipantOptionsHelp);
-      return 0;
-    }
   Options options;
   try {
-    options = parse(argc, argv);
+    auto parser = make_parser(options);
+    if (!parser.parse(argc, argv)) return 0;
+    if (options.files.empty()) throw std::invalid_argument("no file given (see pomnet replay --help)");
+    if (!options.room.empty() && !options.partition.empty())
+      throw std::invalid_argument("--partition-room and --partition exclude each other");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pomnet replay: %s\n", e.what());
     return 2;
   }
-  std::vector<mcap::File> files;
-  for (const auto& path : options.files) {
-    auto f = mcap::read_file(path);
-    if (!f) {
-      std::fprintf(stderr, "pomnet replay: %s\n", f.error().c_str());
+  std::vector<Cursor> cursors(options.files.size());
+  std::uint64_t first = UINT64_MAX, last = 0;
+  for (std::size_t i = 0; i < options.files.size(); ++i) {
+    if (auto s = cursors[i].reader.open(options.files[i]); !s.ok()) {
+      std::fprintf(stderr, "pomnet replay: %s\n", s.message.c_str());
       return 1;
     }
-    if (f->recovered) std::fprintf(stderr, "pomnet replay: %s: %s\n", path.c_str(), f->recovery_note.c_str());
-    files.push_back(std::move(*f));
+    const auto& f = cursors[i].reader.file();
+    if (f.recovered) std::fprintf(stderr, "pomnet replay: %s: %s\n", options.files[i].c_str(), f.recovery_note.c_str());
+    if (f.statistics.message_count > 0) {
+      first = std::min(first, f.statistics.message_start_time);
+      last = std::max(last, f.statistics.message_end_time);
+    }
+  }
+  if (first == UINT64_MAX) {
+    std::fprintf(stderr, "pomnet replay: nothing to replay\n");
+    return 0;
+  }
+  const std::uint64_t begin_t = options.start ? options.start->resolve(first) : first;
+  const std::uint64_t end_t = options.end ? options.end->resolve(first) : last;
+  if (end_t < begin_t) {
+    std::fprintf(stderr, "pomnet replay: --end is before --start\n");
+    return 2;
   }
   auto& stop = dds::ShutdownSignal::install();
   try {
     if (options.dds.name.empty()) options.dds.name = "pomnet-replay";
     dds::Participant participant(options.dds);
     std::map<std::string, std::unique_ptr<ChannelPublisher>> publishers;  // type|room
-    std::vector<Entry> entries;
-    std::uint64_t skipped_unknown = 0;
-    for (const auto& f : files) {
-      std::map<std::uint16_t, ChannelPublisher*> by_channel;
+    for (auto& c : cursors) {
+      const auto& f = c.reader.file();
       for (const auto& [id, ch] : f.channels) {
         if (!options.topics.empty() &&
             std::find(options.topics.begin(), options.topics.end(), ch.topic) == options.topics.end())
           continue;
         const auto s = f.schemas.find(ch.schema_id);
-        if (s == f.schemas.end() || ch.message_encoding != "cdr") continue;
+        if (s == f.schemas.end() || ch.message_encoding != "cdr") continue;  // e.g. the Foxglove views
         const auto room_it = ch.metadata.find("room");
         const std::string room = room_it == ch.metadata.end() ? "" : room_it->second;
         const std::string key = s->second.name + "|" + room;
         auto it = publishers.find(key);
         if (it == publishers.end()) {
-          auto pub = make_publisher(participant, s->second.name, room, options.room);
+          auto pub = make_publisher(participant, s->second.name, room, options);
           if (!pub) {
             std::fprintf(stderr, "pomnet replay: channel %s: unknown type %s, skipped\n", ch.topic.c_str(),
                          s->second.name.c_str());
@@ -206,32 +398,15 @@ int run_replay(int argc, char** argv) {
           }
           it = publishers.emplace(key, std::move(pub)).first;
         }
-        by_channel[id] = it->second.get();
-      }
-      for (const auto& m : f.messages) {
-        auto it = by_channel.find(m.channel_id);
-        if (it == by_channel.end()) {
-          ++skipped_unknown;
-          continue;
-        }
-        entries.push_back({m.log_time, it->second, &m.data});
+        c.by_channel[id] = it->second.get();
       }
     }
-    std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.log_time < b.log_time; });
-    if (entries.empty()) {
-      std::fprintf(stderr, "pomnet replay: nothing to replay\n");
-      return 0;
-    }
-    const std::uint64_t first = entries.front().log_time;
-    const std::uint64_t begin_t = first + static_cast<std::uint64_t>(options.start_s * 1e9);
-    const std::uint64_t end_t = options.end_s >= 0 ? first + static_cast<std::uint64_t>(options.end_s * 1e9)
-                                                   : entries.back().log_time;
-    std::vector<Entry> play;
-    for (const auto& e : entries)
-      if (e.log_time >= begin_t && e.log_time <= end_t) play.push_back(e);
+    EntryQueue queue;
+    Decoder decoder(cursors, begin_t, end_t, options.loop, queue);
+    decoder.start();  // decodes ahead while the writers match
     // Let subscribers match before the first sample.
-    const auto wait_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.wait_s);
-    while (std::chrono::steady_clock::now() < wait_until && !stop.stop_requested()) {
+    const auto wait_until = SteadyClock::now() + std::chrono::duration<double>(options.wait_s);
+    while (SteadyClock::now() < wait_until && !stop.stop_requested()) {
       bool any = false;
       for (const auto& [k, p] : publishers) any |= p->matched() > 0;
       if (any) {
@@ -240,48 +415,91 @@ int run_replay(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    std::fprintf(stderr, "pomnet replay: %zu messages, %.3f s at rate %.3g, %zu writers (domain %d)\n", play.size(),
-                 (end_t - begin_t) * 1e-9, options.rate, publishers.size(), participant.domain_id());
-    std::vector<double> lateness_ms;
-    lateness_ms.reserve(play.size());
+    const double total_s = static_cast<double>(end_t - begin_t) * 1e-9;
+    std::fprintf(stderr, "pomnet replay: %.3f s of %zu file(s) at rate %.3g, %zu writers (domain %d)%s\n", total_s,
+                 options.files.size(), options.rate, publishers.size(), participant.domain_id(),
+                 options.paused ? ", paused" : "");
+    Keyboard keyboard(!options.no_keyboard);
+    const bool bar = !options.quiet && isatty(STDERR_FILENO);
+    record::PlaybackClock clock(options.rate, options.paused, steady_ns());
+    record::LatencyHistogram lateness;
     std::uint64_t published = 0, failures = 0;
-    do {
-      const auto t0 = std::chrono::steady_clock::now();
-      auto last_print = t0;
-      for (const auto& e : play) {
-        if (stop.stop_requested()) break;
-        const auto offset = std::chrono::nanoseconds(
-            static_cast<std::int64_t>(static_cast<double>(e.log_time - play.front().log_time) / options.rate));
-        const auto deadline = t0 + offset;
-        record::sleep_until_precise(deadline);
-        const auto now = std::chrono::steady_clock::now();
-        lateness_ms.push_back(std::chrono::duration<double, std::milli>(now - deadline).count());
-        if (e.publisher->publish(*e.cdr)) ++published;
-        else ++failures;
-        if (!options.quiet && now - last_print >= std::chrono::milliseconds(500)) {
-          last_print = now;
-          const double played = (e.log_time - play.front().log_time) * 1e-9;
-          const double wall = std::chrono::duration<double>(now - t0).count();
-          std::fprintf(stderr, "\r%8.2f / %.2f s  rate %.2fx  %llu published ", played,
-                       (play.back().log_time - play.front().log_time) * 1e-9, wall > 0 ? played / wall : 0.0,
-                       static_cast<unsigned long long>(published));
-        }
+    std::int64_t last_bar = 0;
+    bool quit = false;
+    const auto draw = [&](std::int64_t now) {
+      if (!bar || now - last_bar < 100'000'000) return;
+      last_bar = now;
+      const std::string line =
+          record::progress_line(static_cast<double>(clock.position(now)) * 1e-9, total_s, options.rate, published,
+                                clock.paused());
+      std::fprintf(stderr, "\r%s\x1b[K", line.c_str());
+    };
+    const auto handle_key = [&](char k) {
+      const std::int64_t now = steady_ns();
+      if (k == ' ') clock.toggle(now);
+      else if (k == 's' || k == 'S') clock.step(now);
+      else if (k == 'q' || k == 'Q') quit = true;
+      if (k) last_bar = 0;
+    };
+    while (!quit && !stop.stop_requested()) {
+      Entry e = queue.pop();
+      if (e.kind == Entry::kEnd) break;
+      if (e.kind == Entry::kRoundStart) {
+        clock.restart(steady_ns());
+        continue;
       }
-    } while (options.loop && !stop.stop_requested());
+      const auto offset = static_cast<std::int64_t>(e.log_time - begin_t);
+      while (!quit && !stop.stop_requested()) {
+        const std::int64_t now = steady_ns();
+        draw(now);
+        const auto deadline = clock.deadline(offset, now);
+        if (!deadline) {  // paused: wait for a key
+          handle_key(keyboard.key(50));
+          continue;
+        }
+        const std::int64_t left = *deadline - now;
+        if (left > 60'000'000) {  // far: wait in slices, keys and stop stay responsive
+          handle_key(keyboard.key(static_cast<int>(std::min<std::int64_t>(50, (left - 10'000'000) / 1'000'000))));
+          continue;
+        }
+        if (keyboard.enabled()) {
+          if (const char k = keyboard.key(0)) {
+            handle_key(k);
+            continue;
+          }
+        }
+        const bool step = clock.step_pending();
+        const auto due = SteadyClock::time_point(std::chrono::nanoseconds(*deadline));
+        record::sleep_until_precise(due, std::chrono::microseconds(1000));
+        const std::int64_t at = steady_ns();
+        if (!step) lateness.add(static_cast<double>(at - *deadline) * 1e-6);
+        if (e.sample->publish()) ++published;
+        else ++failures;
+        clock.played(offset, at);
+        break;
+      }
+    }
+    decoder.stop();
+    if (bar) {
+      last_bar = 0;
+      draw(steady_ns());
+      std::fprintf(stderr, "\n");
+    }
+    if (!decoder.error().empty()) {
+      std::fprintf(stderr, "pomnet replay: %s\n", decoder.error().c_str());
+      return 1;
+    }
     // Let reliable samples reach their readers.
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    std::sort(lateness_ms.begin(), lateness_ms.end());
-    auto pct = [&](double q) {
-      return lateness_ms.empty() ? 0.0 : lateness_ms[static_cast<std::size_t>(q * (lateness_ms.size() - 1))];
-    };
-    if (!options.quiet) std::fprintf(stderr, "\n");
+    std::uint64_t decode_errors = 0;
+    for (const auto& [k, p] : publishers) decode_errors += p->decode_errors();
     std::fprintf(stderr,
                  "pomnet replay: published %llu, failed %llu, skipped %llu; publish lateness vs schedule "
                  "p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",
-                 static_cast<unsigned long long>(published), static_cast<unsigned long long>(failures),
-                 static_cast<unsigned long long>(skipped_unknown), pct(0.5), pct(0.99),
-                 lateness_ms.empty() ? 0.0 : lateness_ms.back());
-    return failures == 0 ? 0 : 1;
+                 static_cast<unsigned long long>(published), static_cast<unsigned long long>(failures + decode_errors),
+                 static_cast<unsigned long long>(decoder.skipped()), lateness.percentile(0.5),
+                 lateness.percentile(0.99), lateness.max());
+    return failures + decode_errors == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pomnet replay: %s\n", e.what());
     return 1;

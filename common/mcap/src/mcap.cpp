@@ -1162,6 +1162,13 @@ void Reader::rewind() {
   impl_->next_chunk = 0;
 }
 
+void Reader::seek(std::uint64_t log_time) {
+  rewind();
+  auto& o = impl_->order;
+  o.erase(std::remove_if(o.begin(), o.end(), [&](const ChunkIndex* c) { return c->message_end_time < log_time; }),
+          o.end());
+}
+
 Result<bool> Reader::next(Message& out) {
   auto& m = *impl_;
   while (m.next_in_chunk >= m.chunk.size()) {

@@ -129,4 +129,57 @@ Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input
   return summary;
 }
 
+Result<OfflineSummary> run_offline_recorded(RoomFusion& fusion, const RecordedSource& source,
+                                            std::ostream& estimates) {
+  OfflineSummary summary;
+  std::map<TimeNs, std::int64_t> frame_of_time;  // capture time -> frame number, recent ones
+  auto write = [&](const std::vector<SetResult>& results) {
+    for (const auto& r : results) {
+      ++summary.sets;
+      summary.total_iterations += static_cast<std::uint64_t>(r.iterations);
+      const auto it = frame_of_time.find(r.set_time_ns);
+      for (const auto& d : r.detections) {
+        metrics::Detection row;
+        row.frame = it == frame_of_time.end() ? -1 : it->second;
+        row.time_ns = r.set_time_ns;
+        row.pos = {d.detection.position.x, d.detection.position.y};
+        row.p = d.detection.peak_probability;
+        row.tag = d.tag;
+        metrics::write_detection_row(estimates, row);
+        ++summary.detections;
+        if (!d.tag.empty()) ++summary.tagged_detections;
+      }
+    }
+  };
+  estimates << metrics::kDetectionsHeader << '\n';
+  RecordedInput in;
+  std::uint64_t last_frame = UINT64_MAX;
+  while (true) {
+    in.silhouette.reset();
+    in.uwb.reset();
+    auto more = source(in);
+    if (!more) return more.status();
+    if (!*more) break;
+    if (in.silhouette) {
+      auto& s = *in.silhouette;
+      s.mask = std::span<const std::uint8_t>(in.mask_bytes.data(), in.mask_bytes.size());
+      frame_of_time[s.capture_ns] = static_cast<std::int64_t>(s.frame_number);
+      while (frame_of_time.size() > 4096) frame_of_time.erase(frame_of_time.begin());
+      if (s.frame_number != last_frame) {
+        ++summary.frames;
+        last_frame = s.frame_number;
+      }
+      fusion.add_silhouette(s, in.arrival_ns);
+    }
+    if (in.uwb) {
+      fusion.add_uwb(*in.uwb);
+      ++summary.uwb_readings;
+    }
+    write(fusion.poll(in.arrival_ns));
+  }
+  write(fusion.flush());
+  if (!estimates) return Status::error("cannot write the estimates");
+  return summary;
+}
+
 }  // namespace pomnet::fusion

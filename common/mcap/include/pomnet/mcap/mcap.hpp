@@ -297,6 +297,9 @@ class Reader {
   Result<bool> next(Message& out);
   // Back to the first message.
   void rewind();
+  // Rewinds, then skips every chunk that ends before log_time (the caller
+  // still drops the earlier messages of the first chunk it gets).
+  void seek(std::uint64_t log_time);
 
  private:
   struct Impl;

@@ -16,7 +16,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <ostream>
+#include <vector>
 
 #include "pomnet/fusion/room_fusion.hpp"
 
@@ -42,5 +45,26 @@ struct OfflineSummary {
 // Errors name the file and line.
 Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input,
                                    std::ostream& estimates);
+
+// A recorded input in the fusion's domain types (offline_mcap.hpp decodes
+// them from a recording). arrival_ns: when the recorder received it (the
+// MCAP log time), which stands for the server's arrival time.
+struct RecordedInput {
+  TimeNs arrival_ns = 0;
+  std::optional<SilhouetteIn> silhouette;  // its mask points into mask_bytes
+  std::vector<std::uint8_t> mask_bytes;
+  std::optional<align::TagReading> uwb;    // room frame, as edge-uwb sends it
+};
+// Fills the next input (arrival order); false at the end.
+using RecordedSource = std::function<Result<bool>(RecordedInput&)>;
+
+// The fusion on recorded inputs: each one is added with its arrival time,
+// then the sets ready at that time are solved (poll(arrival)); the rest are
+// flushed at the end. Nothing depends on the wall clock or on threads, so
+// the same recording and options give byte-identical estimates. The frame
+// column is the frame number of the silhouettes captured at the set's time
+// (-1 when the set time is a mean of different capture times).
+Result<OfflineSummary> run_offline_recorded(RoomFusion& fusion, const RecordedSource& source,
+                                            std::ostream& estimates);
 
 }  // namespace pomnet::fusion

@@ -67,8 +67,9 @@ std::string sample_room(const T& s) {
   return s.room();
 }
 
-// Sleeps until an absolute deadline: the kernel sleep ends `spin` early and
-// the rest is a yielding spin, so wake-up latency does not add to the error.
+// Sleeps until an absolute deadline: an absolute clock_nanosleep (timer
+// slack 1 ns) ends `spin` early and the rest is a yielding spin, so wake-up
+// latency does not add to the error.
 void sleep_until_precise(std::chrono::steady_clock::time_point deadline,
                          std::chrono::microseconds spin = std::chrono::microseconds(500));
 
