@@ -1,5 +1,7 @@
 # record/replay tests
 pomnet_test(NAME mcap_test SOURCES mcap_test.cpp DEPS pomnet::mcap)
+# replay's time specs, playback clock (manual clock), histogram; the option parser.
+pomnet_test(NAME playback_test SOURCES playback_test.cpp DEPS pomnet_record_common)
 
 # The real pomnet record/info executables over DDS.
 pomnet_test(NAME record_dds_test SOURCES record_dds_test.cpp DEPS pomnet_record_common)
