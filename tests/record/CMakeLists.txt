@@ -13,3 +13,10 @@ add_test(NAME record_node_reader
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/node_reader_test.sh $<TARGET_FILE:record_dds_test>
     ${CMAKE_CURRENT_BINARY_DIR}/node_reader ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(record_node_reader PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# A live run (sim, four edge cameras, fusion server) recorded with --foxglove,
+# solved offline from the MCAP; the Foxglove channels decoded with protobuf.
+pomnet_test(NAME record_roundtrip_test SOURCES record_roundtrip_test.cpp DEPS pomnet_record_common protobuf::libprotobuf)
+target_compile_definitions(record_roundtrip_test PRIVATE POMNET_EXE="$<TARGET_FILE:pomnet>"
+  POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>" POMNET_EDGE_CAMERA="$<TARGET_FILE:pomnet-edge-camera>")
+add_dependencies(record_roundtrip_test pomnet pomnet-fusion-server pomnet-edge-camera)
