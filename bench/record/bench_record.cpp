@@ -11,9 +11,23 @@
 //
 // 3. The real `pomnet record` over DDS, see bench_record_over_dds().
 //
+// 4. Streaming: a file much larger than a chunk (N silhouettes, zstd, 4 MiB
+//    chunks) through the real `pomnet info` and `pomnet replay --rate 1000`;
+//    prints each one's peak RSS (wait4 ru_maxrss) against the file size.
+// 5. The real `pomnet replay` at 2,500 silhouettes/s for S seconds (a reader
+//    in this process): its own publish-lateness p50/p99/max line.
+// Each section prints the machine's load average (/proc/loadavg) with it.
+//
 // usage: bench_record [--messages N] [--seconds S] [--dir DIR]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -105,6 +119,142 @@ void bench_writer(int n, const std::string& dir) {
   }
 }
 
+std::string loadavg() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return "load " + a + " " + b + " " + c;
+}
+
+struct Run {
+  int code = -1;
+  long max_rss_kb = 0;
+  double seconds = 0;
+  std::string output;
+};
+
+// Runs argv to the end, stdout+stderr to a file; peak RSS from wait4.
+Run run(const std::vector<std::string>& args, const std::string& log) {
+  Run r;
+  const auto t0 = Clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    const int null = ::open("/dev/null", O_RDONLY);
+    dup2(null, 0);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.max_rss_kb = ru.ru_maxrss;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
+std::string last_line_with(const std::string& text, const std::string& what) {
+  const auto at = text.rfind(what);
+  if (at == std::string::npos) return "(no \"" + what + "\" line)";
+  const auto start = text.rfind('\n', at);
+  const auto end = text.find('\n', at);
+  return text.substr(start == std::string::npos ? 0 : start + 1, end == std::string::npos ? std::string::npos : end - start - 1);
+}
+
+// A file of n silhouettes, 100 cameras at 25 fps, distinct masks; log times
+// jittered by up to 4 ms as a recorder's would be.
+void write_schedule_file(const std::string& path, int n, pomnet::mcap::Compression compression) {
+  pomnet::mcap::FileSink sink;
+  if (auto s = sink.open(path); !s.ok()) {
+    std::fprintf(stderr, "%s\n", s.message.c_str());
+    return;
+  }
+  pomnet::mcap::WriterOptions wo;
+  wo.compression = compression;
+  wo.library = "bench_record";
+  pomnet::mcap::Writer w(sink, wo);
+  const auto sid = w.add_schema(pomnet::mcap::Schema{0, "pomnet::Silhouette", "omgidl",
+                                                     std::string(pomnet::record::idl_schema("pomnet::Silhouette"))});
+  std::vector<std::uint16_t> ch;
+  for (int r = 0; r < 25; ++r)
+    ch.push_back(w.add_channel(pomnet::mcap::Channel{
+        0, sid, "pomnet/silhouettes", "cdr",
+        {{"room", "room" + std::to_string(r)}, {"partition", "pomnet.room.room" + std::to_string(r)}}}));
+  auto sils = make_silhouettes(100);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> jitter(0, 4'000'000);
+  std::vector<std::uint8_t> mask;
+  std::vector<std::pair<std::int64_t, int>> frame;  // log offset, camera
+  for (int i = 0; i < n; i += 100) {
+    frame.clear();
+    for (int c = 0; c < 100 && i + c < n; ++c) frame.emplace_back(static_cast<std::int64_t>(i / 100) * 40'000'000 + jitter(rng), c);
+    std::sort(frame.begin(), frame.end());
+    for (const auto& [offset, c] : frame) {
+      auto& s = sils[static_cast<std::size_t>(c)];
+      mask.resize(300 + rng() % 2700);
+      for (auto& b : mask) b = static_cast<std::uint8_t>(rng() % 64);
+      s.mask(mask);
+      s.frame_number(static_cast<std::uint64_t>(i / 100));
+      const std::int64_t t = 1'700'000'000'000'000'000LL + offset;
+      s.capture_time_ns(t - 2'000'000);
+      const std::string cdr = pomnet::record::to_cdr(s);
+      (void)w.write(ch[static_cast<std::size_t>(c / 4)], static_cast<std::uint32_t>(i + c), static_cast<std::uint64_t>(t),
+                    static_cast<std::uint64_t>(s.capture_time_ns()), reinterpret_cast<const std::uint8_t*>(cdr.data()),
+                    cdr.size());
+    }
+  }
+  (void)w.close();
+  (void)sink.close();
+}
+
+void bench_streaming_memory(int n, const std::string& dir) {
+  const std::string path = dir + "/bench_record_stream.mcap";
+  write_schedule_file(path, n, pomnet::mcap::Compression::kZstd);
+  const double mb = std::filesystem::file_size(path) / 1e6;
+  const auto baseline = run({POMNET_EXE, "info", "--help"}, dir + "/bench_info_help.log");
+  const auto info = run({POMNET_EXE, "info", path}, dir + "/bench_info.log");
+  const auto replay = run({POMNET_EXE, "replay", path, "--rate", "1000", "--wait", "0", "--quiet", "--domain", "213",
+                           "--profile", std::string(POMNET_SOURCE_DIR) + "/deploy/profiles/loopback.xml"},
+                          dir + "/bench_replay_stream.log");
+  std::printf("streaming: %d silhouettes, file %.1f MB (zstd, 4 MiB chunks), %s\n"
+              "  pomnet info --help (the executable alone): peak RSS %.1f MB\n"
+              "  pomnet info:   exit %d, %.2f s, peak RSS %.1f MB\n"
+              "  pomnet replay: exit %d, %.2f s (rate 1000), peak RSS %.1f MB\n    %s (rate 1000 compresses the schedule far below what DDS can publish: lateness here is not pacing)\n",
+              n, mb, loadavg().c_str(), baseline.max_rss_kb / 1e3, info.code, info.seconds, info.max_rss_kb / 1e3, replay.code, replay.seconds,
+              replay.max_rss_kb / 1e3, last_line_with(replay.output, "published").c_str());
+  std::filesystem::remove(path);
+}
+
+void bench_real_replay(double seconds, const std::string& dir) {
+  const std::string path = dir + "/bench_record_schedule.mcap";
+  write_schedule_file(path, static_cast<int>(seconds * 2500), pomnet::mcap::Compression::kLz4);
+  const std::string profile = std::string(POMNET_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
+  pomnet::dds::ParticipantOptions po;
+  po.domain_id = 214;
+  po.profile_file = profile;
+  pomnet::dds::Participant participant(po);
+  pomnet::dds::ReaderOptions ro;
+  ro.partitions = pomnet::dds::partitions_for_rooms({"*"});
+  pomnet::dds::Reader<pomnet::Silhouette> reader(participant, ro, [](const pomnet::Silhouette&) {});
+  const std::string before = loadavg();
+  const auto r = run({POMNET_EXE, "replay", path, "--wait", "5", "--quiet", "--domain", "214", "--profile", profile},
+                     dir + "/bench_replay_schedule.log");
+  std::printf("real pomnet replay: %.0f silhouettes over %.1f s (2500/s) via DDS, %s: exit %d, reader got %llu\n  %s\n",
+              seconds * 2500, seconds, before.c_str(), r.code, static_cast<unsigned long long>(reader.received()),
+              last_line_with(r.output, "lateness").c_str());
+  std::filesystem::remove(path);
+}
+
 void bench_replay_schedule(double seconds) {
   pomnet::dds::ParticipantOptions po;
   po.domain_id = 211;
@@ -142,9 +292,9 @@ void bench_replay_schedule(double seconds) {
     writer.write(s);
   }
   std::sort(late_ms.begin(), late_ms.end());
-  std::printf("replay schedule: %zu silhouettes over %.1f s (2500/s) via DDS: publish error p50 %.3f ms, p99 %.3f ms, "
-              "max %.3f ms; reader got %llu\n",
-              late_ms.size(), seconds, late_ms[late_ms.size() / 2], late_ms[late_ms.size() * 99 / 100], late_ms.back(),
+  std::printf("replay schedule (in process, sleep_until_precise): %zu silhouettes over %.1f s (2500/s) via DDS, %s: "
+              "publish error p50 %.3f ms, p99 %.3f ms, max %.3f ms; reader got %llu\n",
+              late_ms.size(), seconds, loadavg().c_str(), late_ms[late_ms.size() / 2], late_ms[late_ms.size() * 99 / 100], late_ms.back(),
               static_cast<unsigned long long>(reader.received()));
 }
 
@@ -224,6 +374,8 @@ int main(int argc, char** argv) {
   }
   bench_writer(n, dir);
   bench_replay_schedule(seconds);
+  bench_real_replay(seconds, dir);
+  bench_streaming_memory(n, dir);
   bench_record_over_dds(seconds, dir);
   return 0;
 }
