@@ -21,8 +21,17 @@
     heartbeat at once. Readers must ask for TRANSIENT_LOCAL too.
   - Instances unlimited (Fast DDS's default of 10 would refuse the 11th tag,
     camera or node); depth bounds each instance.
-  - No deadline, no liveliness: the heartbeat on pomnet/status (1 s) is the
-    liveness signal.
+    OWNERSHIP EXCLUSIVE (readers must ask for EXCLUSIVE too, or they do not
+    match pomnet's writers) and LIVELINESS MANUAL_BY_TOPIC with a 750 ms lease
+    (every write asserts it; AUTOMATIC is unreliable for this in Fast DDS 2.9,
+    see qos.cpp): per room (the key), readers take sets only from
+    the live writer with the highest ownershipStrength, so a standby fusion
+    server (lower strength) adds no duplicates and takes over within about a
+    second of the primary's death. pomnet-fusion-server sets its strength
+    with its ownership-strength option (default 100); a writer made from this profile
+    has strength 0 and is shadowed by any live fusion server of the room.
+  - No deadline: the heartbeat on pomnet/status (1 s) is the node's liveness
+    signal for people; the liveliness lease above is for ownership.
   Partitions (not part of a profile; set them on the publisher/subscriber):
   "pomnet.room.<room id>" for every topic but pomnet/status, which is
   published in the default partition.
@@ -58,26 +67,34 @@
     <data_writer profile_name="pomnet/occupancy">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
         <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>8</max_samples_per_instance></resourceLimitsQos></topic>
-      <qos><reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>100000000</nanosec></max_blocking_time></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos><reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>100000000</nanosec></max_blocking_time></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership><ownershipStrength><value>0</value></ownershipStrength>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><nanosec>750000000</nanosec></lease_duration></liveliness></qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="pomnet/occupancy">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
         <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>8</max_samples_per_instance></resourceLimitsQos></topic>
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><nanosec>750000000</nanosec></lease_duration></liveliness></qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
     <data_writer profile_name="pomnet/detections">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
         <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>8</max_samples_per_instance></resourceLimitsQos></topic>
-      <qos><reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>100000000</nanosec></max_blocking_time></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos><reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>100000000</nanosec></max_blocking_time></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership><ownershipStrength><value>0</value></ownershipStrength>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><nanosec>750000000</nanosec></lease_duration></liveliness></qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="pomnet/detections">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
         <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>8</max_samples_per_instance></resourceLimitsQos></topic>
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><nanosec>750000000</nanosec></lease_duration></liveliness></qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 

@@ -3,6 +3,7 @@
 // more rooms; or, with --offline, does the same on files without DDS.
 #include <chrono>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -39,6 +40,11 @@ Rooms and solver:
   --threads N           threads per room for the cameras of one set (default 1)
   --no-uwb              camera-only POM, whatever the room files say
   --node-name NAME      prefix of the NodeStatus node names (default fusion-server)
+  --ownership-strength N  DDS ownership strength of this server's occupancy and
+                        detections writers (default 100). Readers see only the
+                        live server with the highest strength per room: run a
+                        standby for the same rooms with a lower value (e.g. 50);
+                        it takes over within ~1 s of the primary's death
   --duration S          stop by itself after S seconds (default: run until SIGINT/SIGTERM)
 
 DDS:
@@ -114,6 +120,12 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       const int n = std::atoi(value.c_str());
       if (n < 1) return usage_error("--threads needs a positive number");
       a.server.fusion.solver.threads = n;
+    } else if (arg == "--ownership-strength") {
+      char* end = nullptr;
+      const long n = std::strtol(value.c_str(), &end, 10);
+      if (end == value.c_str() || *end != '\0' || n < 0 || n > 2147483647)
+        return usage_error("--ownership-strength needs a whole number >= 0, not '" + value + "'");
+      a.server.ownership_strength = static_cast<std::uint32_t>(n);
     } else if (arg == "--node-name") {
       a.server.node_prefix = value;
     } else if (arg == "--duration") {
@@ -225,6 +237,8 @@ int main(int argc, char** argv) {
 
   pomnet::dds::init_logging("fusion-server", args.log_level);
   auto& stop = pomnet::dds::ShutdownSignal::install();
+  // Named after the node, so `pomnet doctor` can tell a primary from a standby.
+  if (args.participant.name.empty()) args.participant.name = args.server.node_prefix;
   try {
     pomnet::dds::Participant participant(args.participant);
     pomnet::fusion::FusionServer server(participant, *rooms, args.server);

@@ -117,7 +117,15 @@ void expect_profile_matches_code(const std::string& name) {
   if (wq.reliability().kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS) {
     EXPECT_EQ(pa.qos.m_reliability.max_blocking_time, wq.reliability().max_blocking_time) << name;
   }
+  EXPECT_EQ(pa.qos.m_ownership.kind, wq.ownership().kind) << name;
+  EXPECT_EQ(pa.qos.m_ownershipStrength.value, 0u) << name;  // pomnet's servers set their own
+  EXPECT_EQ(pa.qos.m_liveliness.kind, wq.liveliness().kind) << name;
+  EXPECT_EQ(pa.qos.m_liveliness.lease_duration, wq.liveliness().lease_duration) << name;
+  EXPECT_EQ(pa.qos.m_liveliness.announcement_period, wq.liveliness().announcement_period) << name;
   EXPECT_EQ(sa.qos.m_reliability.kind, rq.reliability().kind) << name;
+  EXPECT_EQ(sa.qos.m_ownership.kind, rq.ownership().kind) << name;
+  EXPECT_EQ(sa.qos.m_liveliness.kind, rq.liveliness().kind) << name;
+  EXPECT_EQ(sa.qos.m_liveliness.lease_duration, rq.liveliness().lease_duration) << name;
   EXPECT_EQ(sa.qos.m_durability.kind, rq.durability().kind) << name;
   EXPECT_EQ(sa.topic.historyQos.depth, rq.history().depth) << name;
   EXPECT_EQ(sa.topic.resourceLimitsQos.max_instances, rq.resource_limits().max_instances) << name;

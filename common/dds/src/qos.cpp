@@ -6,6 +6,16 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
+// A dead owner (kill -9, power cut, link down) loses its instances when the
+// reader has had no sample from it for one lease. MANUAL_BY_TOPIC: every
+// write asserts the writer's liveliness, and the reader tracks each writer
+// on its own. Not AUTOMATIC: in Fast DDS 2.9 an AUTOMATIC assertion from any
+// live participant (the standby) keeps every AUTOMATIC writer of the reader
+// alive, so a killed primary kept its rooms until its participant lease
+// (20 s) ran out (eProsima/Fast-DDS#4373, fixed in 2.10.x+ by #4501).
+// A fusion server writes 25 sets/s, so 750 ms is ~18 missed sets.
+const eprosima::fastrtps::Duration_t kResultLivelinessLease(0, 750'000'000);
+
 template <typename Qos>
 void apply(Qos& q, QosClass c, int depth) {
   switch (c) {
@@ -16,6 +26,12 @@ void apply(Qos& q, QosClass c, int depth) {
     case QosClass::kResult:
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
       q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      // A standby fusion server publishes the same room (same key) with a
+      // lower strength; readers see only the strongest live writer. Readers
+      // must ask for EXCLUSIVE too, or they do not match these writers.
+      q.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
+      q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+      q.liveliness().lease_duration = kResultLivelinessLease;
       break;
     case QosClass::kStatus:
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -45,6 +61,11 @@ fdds::DataWriterQos default_writer_qos(QosClass c, int depth) {
   // its oldest sample (keep-last) rather than waiting long on slow readers.
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 100'000'000);
   return q;
+}
+
+fdds::DataWriterQos with_ownership_strength(fdds::DataWriterQos qos, std::uint32_t strength) {
+  qos.ownership_strength().value = strength;
+  return qos;
 }
 
 fdds::DataReaderQos default_reader_qos(QosClass c, int depth) {

@@ -76,6 +76,11 @@ int main(int argc, char** argv) {
   dds_qos_t* reliable = dds_create_qos();
   dds_qset_reliability(reliable, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   dds_qset_history(reliable, DDS_HISTORY_KEEP_LAST, 8);
+  /* pomnet's occupancy/detections writers are EXCLUSIVE (a standby fusion
+     server has a lower strength): a SHARED reader would not match them.
+     Liveliness: Cyclone's default request (automatic, infinite lease)
+     accepts their 1 s lease. */
+  dds_qset_ownership(reliable, DDS_OWNERSHIP_EXCLUSIVE);
   dds_qos_t* best_effort = dds_create_qos();
   dds_qset_reliability(best_effort, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_history(best_effort, DDS_HISTORY_KEEP_LAST, 16);

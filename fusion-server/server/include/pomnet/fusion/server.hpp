@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,11 @@ struct ServerOptions {
   // A camera with no silhouette for this long is reported silent in NodeStatus.
   std::chrono::milliseconds silence{1000};
   std::chrono::milliseconds status_period{1000};
+  // OWNERSHIP_STRENGTH of the occupancy and detections writers (exclusive
+  // ownership, common/dds/qos.hpp): of the servers publishing one room,
+  // readers see only the live one with the highest strength. A standby runs
+  // with a lower value and takes over within the 1 s liveliness lease.
+  std::uint32_t ownership_strength = 100;
 };
 
 class FusionServer {
