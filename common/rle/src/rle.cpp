@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
-#if defined(__SSE2__)
-#include <emmintrin.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
 #endif
 #include <limits>
 #include <stdexcept>
@@ -70,12 +70,16 @@ constexpr std::size_t kScanSlack = 8;  // entries written past the last transiti
 // Works on 64-pixel words: the transitions are the bits where a pixel differs
 // from its left neighbour. A word with up to 8 of them is stored with no
 // data-dependent branch (8 stores, the unused ones overwritten later).
-std::size_t row_transitions(const std::uint8_t* row, std::size_t w, Pos* dst) {
+// Bits64 is the word scanner; always inlined so that it takes the target of
+// the caller below.
+template <std::uint64_t (*Bits64)(const std::uint8_t*)>
+[[gnu::always_inline]] inline std::size_t row_transitions_with(const std::uint8_t* row,
+                                                               std::size_t w, Pos* dst) {
   Pos* const first = dst;
   std::uint64_t carry = 0;  // the colour of the pixel left of this word
   for (std::size_t x = 0; x < w; x += 64) {
     const std::size_t n = std::min<std::size_t>(64, w - x);
-    const std::uint64_t m = n == 64 ? foreground_bits64(row + x) : foreground_bits(row + x, n);
+    const std::uint64_t m = n == 64 ? Bits64(row + x) : foreground_bits(row + x, n);
     std::uint64_t changes = m ^ ((m << 1) | carry);
     if (n < 64) changes &= (std::uint64_t{1} << n) - 1;
     carry = m >> 63;
@@ -95,11 +99,40 @@ std::size_t row_transitions(const std::uint8_t* row, std::size_t w, Pos* dst) {
   return static_cast<std::size_t>(dst - first);
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define POMNET_RLE_AVX2 1
+// 64 pixels in two compares; with POPCNT and TZCNT for the bit loop (the
+// Debian baseline has neither, and std::popcount is then a library call).
+__attribute__((target("avx2"))) inline std::uint64_t foreground_bits64_avx2(const std::uint8_t* p) {
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + 32));
+  const auto zero_lo = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(lo, zero)));
+  const auto zero_hi = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(hi, zero)));
+  return ~((static_cast<std::uint64_t>(zero_hi) << 32) | zero_lo);
+}
+
+__attribute__((target("avx2,popcnt,bmi"))) std::size_t row_transitions_avx2(
+    const std::uint8_t* row, std::size_t w, Pos* dst) {
+  return row_transitions_with<foreground_bits64_avx2>(row, w, dst);
+}
+#endif
+
+std::size_t row_transitions(const std::uint8_t* row, std::size_t w, Pos* dst) {
+#if defined(POMNET_RLE_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt") &&
+                           __builtin_cpu_supports("bmi");
+  if (avx2) return row_transitions_avx2(row, w, dst);
+#endif
+  return row_transitions_with<foreground_bits64>(row, w, dst);
+}
+
 // Every row's transitions, flat: row y is positions[begin[y] .. begin[y] +
 // count[y]), followed by kSentinels copies of W. Row -1 (the reference of row
 // 0) is `blank`, just the sentinels.
 struct MaskTransitions {
-  std::vector<Pos> positions;
+  std::vector<Pos> positions;  // entries [used, size) are spare room
+  std::size_t used = 0;
   std::vector<std::size_t> begin;
   std::vector<std::size_t> count;
   std::vector<Pos> blank;
@@ -107,16 +140,17 @@ struct MaskTransitions {
   std::size_t row_count(int y) const { return count[static_cast<std::size_t>(y)]; }
 };
 
-MaskTransitions transitions_of(const std::uint8_t* pixels, int width, int height,
-                               std::ptrdiff_t stride) {
-  MaskTransitions t;
+// Fills t, reusing its storage: the encoder keeps one per thread, so that a
+// camera's steady stream of frames allocates and clears nothing here.
+void transitions_of(const std::uint8_t* pixels, int width, int height, std::ptrdiff_t stride,
+                    MaskTransitions& t) {
   t.blank.assign(kSentinels, width);
   const auto rows = static_cast<std::size_t>(height);
   const auto w = static_cast<std::size_t>(width);
   t.begin.resize(rows);
   t.count.resize(rows);
   const std::size_t row_room = w + kSentinels + kScanSlack;
-  t.positions.resize(std::max(rows * (kSentinels + 16), row_room));
+  if (t.positions.size() < row_room) t.positions.resize(std::max(rows * (kSentinels + 16), row_room));
   std::size_t used = 0;
   for (std::size_t y = 0; y < rows; ++y) {
     if (t.positions.size() < used + row_room) {
@@ -130,8 +164,7 @@ MaskTransitions transitions_of(const std::uint8_t* pixels, int width, int height
     t.count[y] = n;
     used += n + kSentinels;
   }
-  t.positions.resize(used);
-  return t;
+  t.used = used;
 }
 
 // ---------------------------------------------------------------------------
@@ -179,7 +212,7 @@ void for_each_plain_run(const MaskTransitions& t, int width, int height, RunFn&&
 
 std::vector<std::uint8_t> encode_plain(const MaskTransitions& t, int width, int height) {
   std::vector<std::uint8_t> out;
-  out.reserve(16 + t.positions.size() * 2);
+  out.reserve(16 + t.used * 2);
   out.push_back(kModePlain);
   for_each_plain_run(t, width, height, [&](std::uint64_t n) { put_varint(out, n); });
   return out;
@@ -197,6 +230,10 @@ class BitWriter {
   explicit BitWriter(std::vector<std::uint8_t>& out) : out_(out), size_(out.size()) {
     out_.resize(std::max<std::size_t>({64, 2 * out_.size(), out_.capacity()}));
   }
+  // Makes room for `bytes` more bytes; put() itself never checks.
+  void reserve(std::size_t bytes) {
+    if (size_ + bytes + 8 > out_.size()) out_.resize(std::max(2 * out_.size(), size_ + bytes + 8));
+  }
   // Appends the low n bits of v, most significant first; n <= 32. Bytes go out
   // four at a time, so the per-code branch is rarely taken.
   void put(std::uint32_t v, int n) {
@@ -204,13 +241,8 @@ class BitWriter {
     pending_ += n;
     if (pending_ >= 32) {
       pending_ -= 32;
-      const auto word = static_cast<std::uint32_t>(acc_ >> pending_);
-      if (size_ + 4 > out_.size()) out_.resize(2 * out_.size());
-      std::uint8_t* p = out_.data() + size_;
-      p[0] = static_cast<std::uint8_t>(word >> 24);
-      p[1] = static_cast<std::uint8_t>(word >> 16);
-      p[2] = static_cast<std::uint8_t>(word >> 8);
-      p[3] = static_cast<std::uint8_t>(word);
+      const std::uint32_t word = big_endian(static_cast<std::uint32_t>(acc_ >> pending_));
+      std::memcpy(out_.data() + size_, &word, sizeof word);
       size_ += 4;
     }
   }
@@ -237,6 +269,10 @@ class BitWriter {
   }
 
  private:
+  static std::uint32_t big_endian(std::uint32_t v) {
+    if constexpr (std::endian::native == std::endian::little) return __builtin_bswap32(v);
+    return v;
+  }
   std::vector<std::uint8_t>& out_;
   std::size_t size_;  // bytes of out_ written
   std::uint64_t acc_ = 0;
@@ -271,78 +307,95 @@ RefPair find_b1_b2(const Pos* ref, std::size_t& ir, std::int64_t a0, int colour,
   return {b1, b2};
 }
 
-// One row of mode 1 (see the header). ia indexes a1 in cur and its parity is
-// the colour c; ir is the first reference index > a0. The 3 sentinels make
-// every lookup below valid without bounds tests: a2 and b2 read W when there
-// is nothing left.
-void encode_row_relative_row(BitWriter& bw, const Pos* ref, const Pos* cur, std::int64_t width) {
-  std::int64_t a0 = -1;
-  std::size_t ia = 0;
-  std::size_t ir = 0;
-  while (a0 < width) {
-    // ir usually moves 0, 1 or 2 places: both loads issue at once (ref is
-    // sorted), then a rarely taken loop for longer moves.
-    ir += static_cast<std::size_t>(ref[ir] <= a0) + static_cast<std::size_t>(ref[ir + 1] <= a0);
-    while (ref[ir] <= a0) ++ir;
-    const std::size_t ib = ir + ((ir ^ ia) & 1U);
-    const std::int64_t b1 = ref[ib];
-    const std::int64_t b2 = ref[ib + 1];
-    const std::int64_t a1 = cur[ia];
-    if (b2 < a1) {
-      bw.put(kPass.bits, kPass.length);
-      a0 = b2;
-      continue;
-    }
-    const std::int64_t d = a1 - b1;
-    if (d >= -kMaxVertical && d <= kMaxVertical) {
+// One row of mode 1 (see the header): ref and cur are the reference and
+// current row's transitions, each followed by the 3 sentinels W, which make
+// every lookup below valid without bounds tests.
+//
+// On a silhouette most transitions lie within 3 columns of a reference
+// transition, in runs that cross nothing: there the general coder emits
+// V(cur[k] - ref[k + o]) for each k, o being an even offset fixed for the
+// run. With a0 = cur[k - 1], the general coder's b1 is ref[k + o] exactly when
+// ref[k + o - 2] <= cur[k - 1] < ref[k + o] (o even keeps the colour), and its
+// step is that vertical code when also ref[k + o + 1] > cur[k] (no pass) and
+// |cur[k] - ref[k + o]| <= 3; ref[k + o - 1] <= cur[k] then carries the first
+// condition to k + 1. Such runs are coded directly, without the general
+// coder's serial search, which takes the rest (passes, horizontal codes, and
+// vertical codes that break a run) and hands back after a vertical step from
+// which a run can go on.
+void encode_row(BitWriter& bw, const Pos* ref, std::size_t ref_count, const Pos* cur,
+                std::size_t count, std::int64_t width) {
+  const auto rc = static_cast<std::ptrdiff_t>(ref_count);
+  const auto n = static_cast<std::ptrdiff_t>(count);
+  std::ptrdiff_t k = 0;  // the next transition of cur to code ...
+  std::ptrdiff_t o = 0;  // ... in a run against ref[k + o]
+  while (true) {
+    for (; k < n && k + o < rc; ++k) {
+      const std::int64_t d = std::int64_t{cur[k]} - ref[k + o];
+      const bool vertical = d >= -kMaxVertical && d <= kMaxVertical && ref[k + o + 1] > cur[k] &&
+                            (k + o == 0 || ref[k + o - 1] <= cur[k]);
+      if (!vertical) break;
       const Code& code = kVertical[d + kMaxVertical];
       bw.put(code.bits, code.length);
-      a0 = a1;
-      ++ia;
-      continue;
     }
-    bw.put(kHorizontal.bits, kHorizontal.length);
-    const std::int64_t start = a0 < 0 ? 0 : a0 + 1;
-    bw.put_golomb(static_cast<std::uint64_t>(a1 - start));
-    if (a1 < width) {
-      const std::int64_t a2 = cur[ia + 1];
-      bw.put_golomb(static_cast<std::uint64_t>(a2 - a1 - 1));
-      a0 = a2;
-      ia += 2;
-    } else {
-      a0 = width;
+    if (k == n && k + o == rc) {
+      bw.put(kVertical[kMaxVertical].bits, kVertical[kMaxVertical].length);  // V0 to W
+      return;
     }
+    // The general coder, from a0 = cur[k - 1] (-1 at the row start). ia
+    // indexes a1 in cur and its parity is the colour c; ir starts at most at
+    // the first reference index > a0 (ref[k + o - 2] <= a0 above).
+    std::int64_t a0 = k == 0 ? -1 : cur[k - 1];
+    auto ia = static_cast<std::size_t>(k);
+    auto ir = static_cast<std::size_t>(std::max<std::ptrdiff_t>(k + o - 1, 0));
+    bool resume = false;
+    while (a0 < width) {
+      // ir usually moves 0, 1 or 2 places: both loads issue at once (ref is
+      // sorted), then a rarely taken loop for longer moves.
+      ir += static_cast<std::size_t>(ref[ir] <= a0) + static_cast<std::size_t>(ref[ir + 1] <= a0);
+      while (ref[ir] <= a0) ++ir;
+      const std::size_t ib = ir + ((ir ^ ia) & 1U);
+      const std::int64_t b1 = ref[ib];
+      const std::int64_t b2 = ref[ib + 1];
+      const std::int64_t a1 = cur[ia];
+      if (b2 < a1) {
+        bw.put(kPass.bits, kPass.length);
+        a0 = b2;
+        continue;
+      }
+      const std::int64_t d = a1 - b1;
+      if (d >= -kMaxVertical && d <= kMaxVertical) {
+        bw.put(kVertical[d + kMaxVertical].bits, kVertical[d + kMaxVertical].length);
+        a0 = a1;
+        ++ia;
+        // A run can go on from k = ia against ref[ib + 1 ...] when
+        // ref[ib - 1] <= a1 < ref[ib + 1].
+        if (a1 < width && b2 > a1 && (ib == 0 || ref[ib - 1] <= a1)) {
+          k = static_cast<std::ptrdiff_t>(ia);
+          o = static_cast<std::ptrdiff_t>(ib + 1) - k;
+          resume = true;
+          break;
+        }
+        continue;
+      }
+      bw.put(kHorizontal.bits, kHorizontal.length);
+      const std::int64_t start = a0 < 0 ? 0 : a0 + 1;
+      bw.put_golomb(static_cast<std::uint64_t>(a1 - start));
+      if (a1 < width) {
+        const std::int64_t a2 = cur[ia + 1];
+        bw.put_golomb(static_cast<std::uint64_t>(a2 - a1 - 1));
+        a0 = a2;
+        ia += 2;
+      } else {
+        a0 = width;
+      }
+    }
+    if (!resume) return;
   }
-}
-
-// The common row of a silhouette: as many transitions as the reference, each
-// within 3 columns of its counterpart, none crossing a neighbour. The general
-// coder then emits V(cur[j] - ref[j]) for each j and a final V0 (see the
-// header: b1 is ref[j] exactly when ref[j-2] <= cur[j-1] < ref[j], and no pass
-// happens while ref[j+1] >= cur[j]). Checked and coded here without the
-// general coder's serial search; returns false (and emits nothing) otherwise.
-bool encode_vertical_row(BitWriter& bw, const Pos* ref, std::size_t ref_count, const Pos* cur,
-                         std::size_t count) {
-  if (ref_count != count) return false;
-  bool ok = true;
-  for (std::size_t j = 0; j < count; ++j) {
-    const std::int64_t d = std::int64_t{cur[j]} - ref[j];
-    ok &= d >= -kMaxVertical && d <= kMaxVertical;
-    if (j + 1 < count) ok &= ref[j + 1] > cur[j];
-    if (j >= 1) ok &= ref[j - 1] <= cur[j];
-  }
-  if (!ok) return false;
-  for (std::size_t j = 0; j < count; ++j) {
-    const Code& code = kVertical[std::int64_t{cur[j]} - ref[j] + kMaxVertical];
-    bw.put(code.bits, code.length);
-  }
-  bw.put(kVertical[kMaxVertical].bits, kVertical[kMaxVertical].length);
-  return true;
 }
 
 std::vector<std::uint8_t> encode_row_relative(const MaskTransitions& t, int width, int height) {
   std::vector<std::uint8_t> out;
-  out.reserve(16 + t.positions.size());
+  out.reserve(16 + t.used);
   out.push_back(kModeRowRelative);
   if (width == 0 || height == 0) return out;
   BitWriter bw(out);
@@ -351,9 +404,10 @@ std::vector<std::uint8_t> encode_row_relative(const MaskTransitions& t, int widt
   for (int y = 0; y < height; ++y) {
     const Pos* cur = t.row(y);
     const std::size_t count = t.row_count(y);
-    if (!encode_vertical_row(bw, ref, ref_count, cur, count)) {
-      encode_row_relative_row(bw, ref, cur, width);
-    }
+    // A code takes at most 3 + 2 * 63 bits and, but for a row's last code and
+    // passes (4 bits, two reference transitions), consumes a transition.
+    bw.reserve(17 * (count + ref_count + 1));
+    encode_row(bw, ref, ref_count, cur, count, width);
     ref = cur;
     ref_count = count;
   }
@@ -754,7 +808,8 @@ std::vector<std::uint8_t> encode_mask(const std::uint8_t* pixels, int width, int
   if (pixels == nullptr && width > 0 && height > 0) {
     throw std::invalid_argument("rle::encode_mask: null pixels");
   }
-  const MaskTransitions t = transitions_of(pixels, width, height, stride);
+  thread_local MaskTransitions t;
+  transitions_of(pixels, width, height, stride, t);
   switch (mode) {
     case Mode::plain_runs:
       return encode_plain(t, width, height);
