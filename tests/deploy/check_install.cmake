@@ -16,7 +16,8 @@ set(expected
     share/pomnet/profiles/lan-discovery-server-client.xml share/pomnet/profiles/pomnet-qos.xml
     share/pomnet/profiles/loopback.xml share/pomnet/rooms/paper-room.textproto
     share/pomnet/env/pomnet.env share/pomnet/env/edge-camera-cam0.env share/pomnet/env/edge-uwb-lab.env
-    share/pomnet/env/fusion-server-east.env share/doc/pomnet/LAN.md)
+    share/pomnet/env/fusion-server-east.env share/pomnet/env/fusion-server-east-standby.env
+    share/doc/pomnet/LAN.md)
 foreach(f IN LISTS expected)
   if(NOT EXISTS "${PREFIX}/${f}")
     message(FATAL_ERROR "not installed: ${PREFIX}/${f}")
@@ -31,6 +32,10 @@ foreach(unit pomnet-edge-camera pomnet-edge-uwb pomnet-fusion-server)
     message(FATAL_ERROR "${unit}@.service lacks Restart=on-failure or its EnvironmentFile")
   endif()
 endforeach()
+file(READ "${PREFIX}/lib/systemd/system/pomnet-fusion-server@.service" text)
+if(NOT text MATCHES "--ownership-strength \\$[{]POMNET_OWNERSHIP_STRENGTH[}]")
+  message(FATAL_ERROR "pomnet-fusion-server@.service does not pass its ownership strength:\n${text}")
+endif()
 find_program(SYSTEMD_ANALYZE systemd-analyze)
 if(SYSTEMD_ANALYZE)
   # Templates verify as instances.

@@ -38,10 +38,9 @@ namespace pomnet {
 namespace {
 
 using namespace std::chrono_literals;
+using deploy_test::kLoopbackProfile;
 using deploy_test::temp_path;
-
-const std::string kRoomFile = POMNET_SOURCE_DIR "/tests/data/test-room.textproto";
-const std::string kProfile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
+const std::string& kRoomFile = deploy_test::kTestRoomFile;
 const std::string kCycloneDir = POMNET_SOURCE_DIR "/tests/deploy/cyclone";
 
 bool have(const std::string& program) {
@@ -93,13 +92,10 @@ TEST(CycloneInterop, CyclonePeerReceivesDetectionsAndFeedsUwbToTheFusionServer) 
   const config::Room room = *loaded;
   const int domain = 72 + static_cast<int>(::getpid() % 28);
   const std::string server_log = (dir / "server.log").string(), peer_log = (dir / "peer.log").string();
-  ChildProcess server({POMNET_FUSION_SERVER, "--room", kRoomFile, "--profile", kProfile, "--domain",
-                       std::to_string(domain)},
-                      server_log);
+  ChildProcess server(deploy_test::fusion_server_args({kRoomFile}, kLoopbackProfile, domain), server_log);
   ASSERT_TRUE(server.started());
 
-  dds::Participant participant(
-      dds::ParticipantOptions{.domain_id = domain, .profile_file = kProfile, .profile_name = {}, .name = "test"});
+  dds::Participant participant(deploy_test::test_participant(domain));
   const std::vector<std::string> partition{dds::partition_for_room(room.id())};
   dds::Writer<pomnet::Silhouette> silhouettes(participant, {.partitions = partition, .qos = {}});
   std::atomic<int> tagged_at_test{0};

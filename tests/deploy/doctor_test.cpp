@@ -33,10 +33,9 @@ namespace pomnet {
 namespace {
 
 using namespace std::chrono_literals;
+using deploy_test::kLoopbackProfile;
 using deploy_test::temp_path;
-
-const std::string kRoomFile = POMNET_SOURCE_DIR "/tests/data/test-room.textproto";
-const std::string kProfile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
+const std::string& kRoomFile = deploy_test::kTestRoomFile;
 
 // 200..231: away from the tests/dds domains, since the doctor watches every room.
 int doctor_domain() { return 200 + static_cast<int>(::getpid() % 32); }
@@ -47,13 +46,10 @@ TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
   const config::Room room = *loaded;
   const int domain = doctor_domain();
   const std::string server_log = temp_path("doctor-fusion.log"), doctor_log = temp_path("doctor.log");
-  ChildProcess server({POMNET_FUSION_SERVER, "--room", kRoomFile, "--profile", kProfile, "--domain",
-                       std::to_string(domain)},
-                      server_log);
+  ChildProcess server(deploy_test::fusion_server_args({kRoomFile}, kLoopbackProfile, domain), server_log);
   ASSERT_TRUE(server.started());
 
-  dds::Participant participant(
-      dds::ParticipantOptions{.domain_id = domain, .profile_file = kProfile, .profile_name = {}, .name = "test"});
+  dds::Participant participant(deploy_test::test_participant(domain));
   const std::vector<std::string> partition{dds::partition_for_room(room.id())};
   dds::Writer<pomnet::Silhouette> silhouettes(participant, {.partitions = partition, .qos = {}});
   dds::Writer<pomnet::UwbReading> uwb(participant, {.partitions = partition, .qos = {}});
@@ -70,8 +66,7 @@ TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
   reporter.start();
   ASSERT_TRUE(silhouettes.wait_for_matched(1, 20s)) << server.log();
 
-  ChildProcess doctor({POMNET_TOOL, "doctor", "--duration", "4", "--participants", "--room", kRoomFile, "--profile", kProfile,
-                       "--domain", std::to_string(domain)},
+  ChildProcess doctor(deploy_test::doctor_args(4, {kRoomFile}, kLoopbackProfile, domain, {"--participants"}),
                       doctor_log);
   ASSERT_TRUE(doctor.started());
   const Eigen::Vector2d alice(1.6, 2.4);
@@ -113,6 +108,10 @@ TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
   EXPECT_NE(out.find("dropped_test_reason=3"), std::string::npos) << out;
   EXPECT_NE(out.find("edge-camera/" + room.id() + "/a"), std::string::npos) << out;
   EXPECT_NE(out.find("fusion-server"), std::string::npos) << out;
+  // The server's detections writer with its (default) ownership strength.
+  EXPECT_NE(out.find("detections writers (ownership, strongest live one is used): fusion-server strength 100\n"),
+            std::string::npos)
+      << out;
   // --participants: what discovery found, with the topics and partitions written.
   EXPECT_NE(out.find("DDS participants discovered:"), std::string::npos) << out;
   EXPECT_NE(out.find("writes pomnet/silhouettes [pomnet.room." + room.id() + "]"), std::string::npos) << out;

@@ -2,7 +2,17 @@
 // deployment tests. Publishes, for S seconds, a Silhouette of one person at
 // (x, y) for every camera of the room at 25 fps and a UwbReading of tag 7
 // there at 5 Hz, in the room's partition, with a NodeStatus heartbeat.
-//   deploy_room_publisher --room FILE --seconds S [--x X --y Y] [--cameras a,b] [DDS options]
+//   deploy_room_publisher --room FILE --seconds S [--x X --y Y] [--cameras a,b|none]
+//                         [--uwb dds|none|udp://ADDR:PORT] [--node NAME] [DDS options]
+// --cameras: only these cameras (one camera box); none: UWB only.
+// --uwb udp://ADDR:PORT: the readings go as 40-byte location packets to a
+//   pomnet-edge-uwb listening there (the UWB gateway box) instead of DDS.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +33,7 @@
 #include "pomnet/dds/shutdown.hpp"
 #include "pomnet/dds/status_registry.hpp"
 #include "pomnet/dds/status_reporter.hpp"
+#include "pomnet/edge_uwb/parse.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
 #include "../support/ideal_mask.hpp"
@@ -34,6 +45,7 @@ int run(int argc, char** argv) {
   std::string room_file;
   double seconds = 5, x = 1.6, y = 2.4;
   std::set<std::string> only_cameras;
+  std::string uwb_mode = "dds", node;
   dds::ParticipantOptions dds_options;
   dds_options.name = "deploy-room-publisher";
   try {
@@ -47,6 +59,8 @@ int run(int argc, char** argv) {
       else if (a == "--seconds") seconds = std::stod(value());
       else if (a == "--x") x = std::stod(value());
       else if (a == "--y") y = std::stod(value());
+      else if (a == "--uwb") uwb_mode = value();
+      else if (a == "--node") node = value();
       else if (a == "--cameras") {
         std::stringstream s(value());
         for (std::string c; std::getline(s, c, ',');) only_cameras.insert(c);
@@ -54,6 +68,8 @@ int run(int argc, char** argv) {
       else throw std::invalid_argument("unknown option " + std::string(a));
     }
     if (room_file.empty()) throw std::invalid_argument("--room is required");
+    if (uwb_mode != "dds" && uwb_mode != "none" && uwb_mode.rfind("udp://", 0) != 0)
+      throw std::invalid_argument("--uwb takes dds, none or udp://ADDR:PORT, not '" + uwb_mode + "'");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "deploy_room_publisher: %s\n", e.what());
     return 2;
@@ -71,10 +87,26 @@ int run(int argc, char** argv) {
   };
   std::vector<Cam> cams;
   for (int c = 0; c < room.cameras_size(); ++c) {
-    if (!only_cameras.empty() && !only_cameras.count(room.cameras(c).id())) continue;
+    if (only_cameras.count("none") || (!only_cameras.empty() && !only_cameras.count(room.cameras(c).id())))
+      continue;
     const int w = static_cast<int>(room.cameras(c).view_width());
     const int h = static_cast<int>(room.cameras(c).view_height());
     cams.push_back({room.cameras(c).id(), w, h, testing::ideal_mask_rle(room, c, {{x, y}})});
+  }
+
+  // The UWB gateway's input: DIMENSION4-style packets over UDP.
+  int udp = -1;
+  sockaddr_in to{};
+  if (uwb_mode.rfind("udp://", 0) == 0) {
+    const std::string where = uwb_mode.substr(6);
+    const auto colon = where.rfind(':');
+    to.sin_family = AF_INET;
+    if (colon == std::string::npos || ::inet_pton(AF_INET, where.substr(0, colon).c_str(), &to.sin_addr) != 1) {
+      std::fprintf(stderr, "deploy_room_publisher: --uwb %s: not udp://IPV4:PORT\n", uwb_mode.c_str());
+      return 2;
+    }
+    to.sin_port = htons(static_cast<std::uint16_t>(std::stoi(where.substr(colon + 1))));
+    udp = ::socket(AF_INET, SOCK_DGRAM, 0);
   }
 
   try {
@@ -85,8 +117,8 @@ int run(int argc, char** argv) {
   dds::StatusRegistry registry("running");
   auto& frames = registry.counter("frames_out");
   dds::StatusReporter reporter(participant, registry,
-                               {.node = "deploy-room-publisher/" + room.id(),
-                                .kind = "edge-camera",
+                               {.node = node.empty() ? "deploy-room-publisher/" + room.id() : node,
+                                .kind = cams.empty() ? "edge-uwb" : "edge-camera",
                                 .room = room.id(),
                                 .period = std::chrono::milliseconds(1000),
                                 .rate_counter = "frames_out",
@@ -110,7 +142,18 @@ int run(int argc, char** argv) {
       silhouettes.write(s);
     }
     frames.inc();
-    if (f % 5 == 0) {
+    if (f % 5 == 0 && udp >= 0) {
+      edge_uwb::PacketFields p;
+      p.tag = 7;
+      p.x = static_cast<float>(x);
+      p.y = static_cast<float>(y);
+      p.z = 1.0f;
+      p.variance = 0.04f;
+      p.time = t;
+      std::array<std::uint8_t, edge_uwb::kPacketSize> bytes{};
+      edge_uwb::encode_packet(p, bytes);
+      ::sendto(udp, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    } else if (f % 5 == 0 && uwb_mode == "dds") {
       pomnet::UwbReading r;
       r.room(room.id());
       r.tag("7");
@@ -126,6 +169,7 @@ int run(int argc, char** argv) {
     std::this_thread::sleep_until(next);
   }
   reporter.stop();
+  if (udp >= 0) ::close(udp);
   std::printf("published %llu frames\n", static_cast<unsigned long long>(frames.value()));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "deploy_room_publisher: DDS: %s\n", e.what());

@@ -13,13 +13,17 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantFactoryQos.hpp>
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <sstream>
@@ -45,7 +49,9 @@ constexpr const char* kHelp =
     "(their last heartbeat on pomnet/status: kind, host, pid, state, rate and\n"
     "every nonzero drop/loss/error counter), the silhouette rate of each\n"
     "camera, the reading rate of each UWB tag, the detections rate, and the\n"
-    "cameras that a room description expects but that publish nothing.\n"
+    "cameras that a room description expects but that publish nothing, and the\n"
+    "fusion servers writing each room's detections with their ownership\n"
+    "strength (readers use the strongest live one; the others are standbys).\n"
     "All rooms are watched (partition pomnet.room.*).\n"
     "\n"
     "options:\n"
@@ -163,6 +169,12 @@ class DiscoveryWatch : public eprosima::fastdds::dds::DomainParticipantListener 
     bool alive = true;
     std::set<std::string> writes;  // "topic [partition,...]"
   };
+  // A writer of pomnet/detections in a room's partition: its ownership
+  // strength (exclusive ownership: readers take the strongest live one).
+  struct ResultWriter {
+    std::string participant;  // key into seen()
+    std::uint32_t strength = 0;
+  };
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
@@ -174,9 +186,24 @@ class DiscoveryWatch : public eprosima::fastdds::dds::DomainParticipantListener 
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-    if (info.status != S::DISCOVERED_WRITER) return;
-    std::string what = info.info.topicName().to_string();
+    const std::string topic = info.info.topicName().to_string();
     const auto names = info.info.m_qos.m_partition.names();
+    if (topic == dds::kDetectionsTopic) {
+      std::ostringstream guid;
+      guid << info.info.guid();
+      std::lock_guard lock(mutex_);
+      for (const auto& n : names) {
+        const std::string prefix(dds::kRoomPartitionPrefix);
+        if (n.rfind(prefix, 0) != 0) continue;
+        auto& writers = detections_writers_[n.substr(prefix.size())];
+        if (info.status == S::REMOVED_WRITER)
+          writers.erase(guid.str());
+        else
+          writers[guid.str()] = {key(info.info.guid().guidPrefix), info.info.m_qos.m_ownershipStrength.value};
+      }
+    }
+    if (info.status != S::DISCOVERED_WRITER) return;
+    std::string what = topic;
     if (!names.empty()) {
       what += " [";
       for (std::size_t i = 0; i < names.size(); ++i) what += (i ? "," : "") + names[i];
@@ -189,6 +216,24 @@ class DiscoveryWatch : public eprosima::fastdds::dds::DomainParticipantListener 
     std::lock_guard lock(mutex_);
     return seen_;
   }
+  // Per room: "<participant name> strength N" of each detections writer,
+  // strongest first, with "(gone)" for a participant discovery dropped.
+  std::map<std::string, std::vector<std::string>> detections_writers() const {
+    std::lock_guard lock(mutex_);
+    std::map<std::string, std::vector<std::string>> out;
+    for (const auto& [room, writers] : detections_writers_) {
+      std::vector<std::pair<std::uint32_t, std::string>> list;
+      for (const auto& [guid, w] : writers) {
+        const auto p = seen_.find(w.participant);
+        std::string name = p == seen_.end() || p->second.name.empty() ? w.participant : p->second.name;
+        if (p != seen_.end() && !p->second.alive) name += " (gone)";
+        list.emplace_back(w.strength, name);
+      }
+      std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      for (const auto& [strength, name] : list) out[room].push_back(name + " strength " + std::to_string(strength));
+    }
+    return out;
+  }
 
  private:
   static std::string key(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
@@ -198,6 +243,7 @@ class DiscoveryWatch : public eprosima::fastdds::dds::DomainParticipantListener 
   }
   mutable std::mutex mutex_;
   std::map<std::string, Seen> seen_;
+  std::map<std::string, std::map<std::string, ResultWriter>> detections_writers_;  // room -> writer guid ->
 };
 
 void print_participants(const DiscoveryWatch& watch) {
@@ -233,7 +279,8 @@ void print_node(const NodeSeen& n, std::int64_t now_ns, double stale_s) {
 }
 
 // Prints the report; returns the exit status.
-int report(const Observations& seen, double duration_s, double stale_s) {
+int report(const Observations& seen, const DiscoveryWatch& watch, double duration_s, double stale_s) {
+  const auto writers = watch.detections_writers();
   const auto nodes = seen.nodes();
   auto rooms = seen.rooms();
   const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -287,6 +334,14 @@ int report(const Observations& seen, double duration_s, double stale_s) {
       anything = true;
       std::printf("  detections: %.1f sets/s, last set %zu people, latency %.1f ms\n",
                   room.detection_sets.rate(duration_s), room.last_people, room.last_latency_ms);
+    }
+    // Exclusive ownership: of these, readers take the strongest live one; the
+    // others are standbys (a dead primary's heartbeat above goes STALE).
+    if (const auto w = writers.find(id); w != writers.end() && !w->second.empty()) {
+      std::printf("  detections writers (ownership, strongest live one is used):");
+      for (std::size_t i = 0; i < w->second.size(); ++i)
+        std::printf("%s %s", i ? "," : "", w->second[i].c_str());
+      std::printf("\n");
     }
   }
   const auto unscoped = nodes_by_room.find("");
@@ -358,8 +413,28 @@ int run_doctor(int argc, char** argv) {
   if (opt.dds.name.empty()) opt.dds.name = "pomnet-doctor-" + std::to_string(::getpid());
   try {
     DiscoveryWatch watch;  // outlives the participant
-    dds::Participant participant(opt.dds);
+    // Created disabled, so that the listener is in place before discovery
+    // starts: otherwise participants found in between are never named.
+    auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+    eprosima::fastdds::dds::DomainParticipantFactoryQos factory_qos;
+    factory->get_qos(factory_qos);
+    const bool autoenable = factory_qos.entity_factory().autoenable_created_entities;
+    factory_qos.entity_factory().autoenable_created_entities = false;
+    factory->set_qos(factory_qos);
+    std::optional<dds::Participant> created;
+    try {
+      created.emplace(opt.dds);
+    } catch (...) {
+      factory_qos.entity_factory().autoenable_created_entities = autoenable;
+      factory->set_qos(factory_qos);
+      throw;
+    }
+    factory_qos.entity_factory().autoenable_created_entities = autoenable;
+    factory->set_qos(factory_qos);
+    dds::Participant& participant = *created;
     participant.get().set_listener(&watch, eprosima::fastdds::dds::StatusMask::none());
+    if (participant.get().enable() != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot enable the DDS participant");
     const dds::ReaderOptions all_rooms{.partitions = dds::partitions_for_rooms({std::string(dds::kAllRooms)}),
                                        .qos = {}};
     // Heartbeats are published in the default partition; some nodes may
@@ -377,7 +452,7 @@ int run_doctor(int argc, char** argv) {
     stop.wait_for(std::chrono::milliseconds(static_cast<long>(opt.duration_s * 1000)));
     const double listened =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const int code = report(seen, std::max(listened, 0.001), opt.stale_s);
+    const int code = report(seen, watch, std::max(listened, 0.001), opt.stale_s);
     if (opt.participants) print_participants(watch);
     participant.get().set_listener(nullptr);
     return code;
