@@ -283,14 +283,16 @@ int main(int argc, char** argv) {
   std::size_t naive_frames_b = 10;
   bool naive = true;
   int repeats = 3;
+  int view_w = 640, view_h = 480;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::printf(
-          "usage: bench_pom [--frames N] [--naive-frames N] [--repeat R] [--fast-only]\n"
+          "usage: bench_pom [--frames N] [--naive-frames N] [--repeat R] [--view WxH] [--fast-only]\n"
           "  --frames N        frames of the generated room (b) for fast (default 30)\n"
           "  --naive-frames N  how many of them naive solves, once each (default 10; ~1-2 s each)\n"
           "  --repeat R        solves of each frame by fast, and by naive on (a) (default 3)\n"
+          "  --view WxH        POM view size of the generated room (b) (default 640x480)\n"
           "  --fast-only       time the fast solver only (no ratios, no ratio verdicts)\n"
           "Times are per frame: the solving thread's CPU time and wall time, medians and\n"
           "p90 over every solve, and the median over frames of each frame's fastest solve\n"
@@ -304,6 +306,11 @@ int main(int argc, char** argv) {
       naive_frames_b = static_cast<std::size_t>(std::max(1, std::atoi(argv[++i])));
     } else if (a == "--repeat" && i + 1 < argc) {
       repeats = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--view" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%dx%d", &view_w, &view_h) != 2 || view_w < 1 || view_h < 1) {
+        std::fprintf(stderr, "bench_pom: --view wants WxH, e.g. 320x240, not '%s'\n", argv[i]);
+        return 2;
+      }
     } else if (a == "--fast-only") {
       naive = false;
     } else {
@@ -324,7 +331,7 @@ int main(int argc, char** argv) {
     }
   }
   Scene b;
-  if (generated_scene(b, frames_b, 640, 480)) {
+  if (generated_scene(b, frames_b, view_w, view_h)) {
     const Comparison c = compare(b, naive ? naive_frames_b : 0, 1, repeats);
     if (c.with_naive) {
       verdict("fast >= 20x naive on (b), cpu medians (naive solved once per frame)", c.cpu_ratio >= 20, ok);

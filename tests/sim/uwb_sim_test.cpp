@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "pomnet/edge_uwb/core.hpp"
 #include "pomnet/sim/uwb_sim.hpp"
 #include "sim_test_util.hpp"
 
@@ -111,14 +112,21 @@ TEST(UwbSim, DeterministicPerSeed) {
   EXPECT_TRUE(c.size() != a.size() || c[0].rtls != a[0].rtls);
 }
 
-TEST(UwbSim, RtlsTransformRoundTrips) {
+// The simulator's room -> RTLS transform is the inverse of the one edge-uwb
+// applies to every reading.
+TEST(UwbSim, RtlsTransformIsTheGatewaysInverse) {
   config::Room room = testing::paper_room();
   room.mutable_uwb()->set_yaw_deg(30);
   room.mutable_uwb()->set_scale(1.1);
   room.mutable_uwb()->mutable_translation()->set_x(0.5);
+  const auto frame = edge_uwb::RoomFrame::from_room(room);
+  ASSERT_TRUE(frame) << frame.error();
   const Eigen::Vector3d p(1.2, 3.4, 1.1);
-  const Eigen::Vector3d back = rtls_to_room(room, room_to_rtls(room, p));
-  EXPECT_NEAR((back - p).norm(), 0, 1e-12);
+  const Eigen::Vector3d rtls = room_to_rtls(room, p);
+  const auto back = frame->to_room(rtls.x(), rtls.y(), rtls.z());
+  EXPECT_NEAR(back[0], p.x(), 1e-12);
+  EXPECT_NEAR(back[1], p.y(), 1e-12);
+  EXPECT_NEAR(back[2], p.z(), 1e-12);
 }
 
 TEST(UwbSim, LocationPacketLayout) {

@@ -19,15 +19,6 @@ Eigen::Vector3d room_to_rtls(const config::Room& room, const Eigen::Vector3d& p)
   return Eigen::Vector3d(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z()) / scale;
 }
 
-Eigen::Vector3d rtls_to_room(const config::Room& room, const Eigen::Vector3d& p) {
-  const auto& u = room.uwb();
-  const double yaw = u.yaw_deg() * M_PI / 180.0;
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const Eigen::Vector3d q = u.scale() * p;
-  return Eigen::Vector3d(c * q.x() - s * q.y(), s * q.x() + c * q.y(), q.z()) +
-         Eigen::Vector3d(u.translation().x(), u.translation().y(), u.translation().z());
-}
-
 std::vector<UwbReading> simulate_uwb(const Scene& scene) {
   const auto& cfg = scene.uwb;
   std::vector<UwbReading> out;

@@ -40,9 +40,9 @@ struct UwbReading {
 // All readings of the scene's duration, ordered by time (then tag).
 std::vector<UwbReading> simulate_uwb(const Scene& scene);
 
-// Room frame <-> RTLS frame with the room's uwb transform.
+// Room frame -> RTLS frame: the inverse of the room's uwb transform, which
+// edge-uwb applies (edge_uwb::RoomFrame::to_room).
 Eigen::Vector3d room_to_rtls(const config::Room& room, const Eigen::Vector3d& p);
-Eigen::Vector3d rtls_to_room(const config::Room& room, const Eigen::Vector3d& p);
 
 // The 40-byte DIMENSION4-style location packet: protocol id 0xE298 (u16),
 // message id 0x026B (u16), tag id (u64), flags (u32, 1 = valid), x, y, z,
