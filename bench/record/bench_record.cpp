@@ -15,10 +15,11 @@
 //    chunks) through the real `pomnet info` and `pomnet replay --rate 1000`;
 //    prints each one's peak RSS (wait4 ru_maxrss) against the file size.
 // 5. The real `pomnet replay` at 2,500 silhouettes/s for S seconds (a reader
-//    in this process): its own publish-lateness p50/p99/max line.
+//    in this process): its own publish-lateness p50/p99/max line; then the
+//    same with --realtime (SCHED_FIFO pacing thread; needs root).
 // Each section prints the machine's load average (/proc/loadavg) with it.
 //
-// usage: bench_record [--messages N] [--seconds S] [--dir DIR]
+// usage: bench_record [--messages N] [--seconds S] [--dir DIR] [--replay-only]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <fcntl.h>
@@ -235,7 +236,7 @@ void bench_streaming_memory(int n, const std::string& dir) {
   std::filesystem::remove(path);
 }
 
-void bench_real_replay(double seconds, const std::string& dir) {
+void bench_real_replay(double seconds, const std::string& dir, bool realtime) {
   const std::string path = dir + "/bench_record_schedule.mcap";
   write_schedule_file(path, static_cast<int>(seconds * 2500), pomnet::mcap::Compression::kLz4);
   const std::string profile = std::string(POMNET_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
@@ -247,11 +248,14 @@ void bench_real_replay(double seconds, const std::string& dir) {
   ro.partitions = pomnet::dds::partitions_for_rooms({"*"});
   pomnet::dds::Reader<pomnet::Silhouette> reader(participant, ro, [](const pomnet::Silhouette&) {});
   const std::string before = loadavg();
-  const auto r = run({POMNET_EXE, "replay", path, "--wait", "5", "--quiet", "--domain", "214", "--profile", profile},
-                     dir + "/bench_replay_schedule.log");
-  std::printf("real pomnet replay: %.0f silhouettes over %.1f s (2500/s) via DDS, %s: exit %d, reader got %llu\n  %s\n",
-              seconds * 2500, seconds, before.c_str(), r.code, static_cast<unsigned long long>(reader.received()),
-              last_line_with(r.output, "lateness").c_str());
+  std::vector<std::string> argv = {POMNET_EXE, "replay", path,      "--wait",   "5",
+                                   "--quiet",  "--domain", "214", "--profile", profile};
+  if (realtime) argv.push_back("--realtime");
+  const auto r = run(argv, dir + "/bench_replay_schedule.log");
+  std::printf("real pomnet replay%s: %.0f silhouettes over %.1f s (2500/s) via DDS, %s: exit %d, reader got %llu\n  %s\n",
+              realtime ? " --realtime" : "", seconds * 2500, seconds, before.c_str(), r.code,
+              static_cast<unsigned long long>(reader.received()),
+              last_line_with(r.output, realtime && r.code != 0 ? "realtime" : "lateness").c_str());
   std::filesystem::remove(path);
 }
 
@@ -366,15 +370,30 @@ void bench_record_over_dds(double seconds, const std::string& dir) {
 int main(int argc, char** argv) {
   int n = 200'000;
   double seconds = 4;
+  bool replay_only = false;
   std::string dir = std::filesystem::temp_directory_path().string();
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--messages")) n = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--dir")) dir = argv[i + 1];
+  for (int i = 1; i < argc; ++i) {
+    const bool has_value = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--messages") && has_value) n = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seconds") && has_value) seconds = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--dir") && has_value) dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--replay-only")) replay_only = true;
+    else {
+      const bool help = !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
+      std::fprintf(help ? stdout : stderr,
+                   "usage: bench_record [--messages N] [--seconds S] [--dir DIR] [--replay-only]\n"
+                   "  --messages N   silhouettes of the writer and streaming sections (default 200000)\n"
+                   "  --seconds S    length of the replay and record-over-DDS runs (default 4)\n"
+                   "  --dir DIR      where the files go (default the temporary directory)\n"
+                   "  --replay-only  only sections 2 and 5 (replay timing)\n");
+      return help ? 0 : 2;
+    }
   }
-  bench_writer(n, dir);
+  if (!replay_only) bench_writer(n, dir);
   bench_replay_schedule(seconds);
-  bench_real_replay(seconds, dir);
+  bench_real_replay(seconds, dir, false);
+  bench_real_replay(seconds, dir, true);
+  if (replay_only) return 0;
   bench_streaming_memory(n, dir);
   bench_record_over_dds(seconds, dir);
   return 0;

@@ -3,6 +3,8 @@
 // the file byte for byte; kill -9 leaves a recoverable file; a corrupt file
 // gives info a clear error.
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -213,6 +215,19 @@ TEST(RecordDds, InfoOnCorruptFilesFailsWithAMessage) {
   EXPECT_NE(missing.log().find("cannot open"), std::string::npos) << missing.log();
 }
 
+// Whether this process may run a thread at SCHED_FIFO (root with
+// CAP_SYS_NICE, or an rtprio limit); this thread is put back as it was.
+bool realtime_permitted() {
+  int policy = 0;
+  sched_param old{};
+  if (pthread_getschedparam(pthread_self(), &policy, &old) != 0) return false;
+  sched_param rt{};
+  rt.sched_priority = 10;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &rt) != 0) return false;
+  pthread_setschedparam(pthread_self(), policy, &old);
+  return true;
+}
+
 TEST(RecordDds, RecordReplayRecordGivesTheSameMessages) {
   const auto dir = temp_dir("replay");
   const int domain_a = unique_domain(4), domain_b = unique_domain(5);
@@ -223,9 +238,11 @@ TEST(RecordDds, RecordReplayRecordGivesTheSameMessages) {
     ASSERT_EQ(rec.stop(10s), 0) << rec.log();
   }
   ChildProcess rec_b(recorder_args(b, domain_b), (dir / "record_b.log").string());
-  ChildProcess replay({POMNET_EXE, "replay", a.string(), "--domain", std::to_string(domain_b), "--profile", kProfile,
-                       "--wait", "20", "--rate", "2", "--quiet"},
-                      (dir / "replay.log").string());
+  std::vector<std::string> replay_args = {POMNET_EXE, "replay", a.string(), "--domain", std::to_string(domain_b),
+                                          "--profile", kProfile, "--wait", "20", "--rate", "2", "--quiet"};
+  // The SCHED_FIFO pacing path too, where this machine permits it.
+  if (realtime_permitted()) replay_args.push_back("--realtime");
+  ChildProcess replay(replay_args, (dir / "replay.log").string());
   EXPECT_EQ(replay.wait_for_exit(60s), 0) << replay.log();
   EXPECT_NE(replay.log().find("published 120, failed 0"), std::string::npos) << replay.log();
   std::this_thread::sleep_for(300ms);

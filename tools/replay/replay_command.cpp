@@ -8,6 +8,8 @@
 // queue; the player thread only waits for the deadline and writes, so that
 // neither decoding nor allocation sits on the timing path.
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -17,6 +19,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <map>
 #include <memory>
@@ -55,6 +58,7 @@ struct Options {
   bool loop = false;
   bool paused = false;
   bool no_keyboard = false;
+  bool realtime = false;
   std::string room;
   std::string partition;
   double wait_s = 1.0;
@@ -88,6 +92,9 @@ record::OptionParser make_parser(Options& o) {
   p.flag("--loop", "start again at the end, until SIGINT/SIGTERM or q", o.loop);
   p.flag("--paused", "start paused (space plays, s steps)", o.paused);
   p.flag("--no-keyboard", "do not read keys even when stdin is a terminal", o.no_keyboard);
+  p.flag("--realtime",
+         "pace from a SCHED_FIFO thread (root or CAP_SYS_NICE): samples\nleave on time even on a busy "
+         "machine; an error when not permitted", o.realtime);
   p.text("--partition-room", "ROOM",
          "publish every room-scoped sample in ROOM's partition,\nwith its room field set to ROOM", o.room);
   p.text("--partition", "NAME",
@@ -419,6 +426,20 @@ int run_replay(int argc, char** argv) {
     std::fprintf(stderr, "pomnet replay: %.3f s of %zu file(s) at rate %.3g, %zu writers (domain %d)%s\n", total_s,
                  options.files.size(), options.rate, publishers.size(), participant.domain_id(),
                  options.paused ? ", paused" : "");
+    // On a busy machine a normal thread may wait milliseconds for a core after
+    // its sleep ends; a real-time one preempts at once, so it can also sleep
+    // closer to each deadline before spinning.
+    auto spin = std::chrono::microseconds(1000);
+    if (options.realtime) {
+      sched_param sp{};
+      sp.sched_priority = 10;
+      if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); err != 0) {
+        std::fprintf(stderr, "pomnet replay: --realtime: cannot switch to SCHED_FIFO priority 10: %s\n",
+                     std::strerror(err));
+        return 2;
+      }
+      spin = std::chrono::microseconds(100);
+    }
     Keyboard keyboard(!options.no_keyboard);
     const bool bar = !options.quiet && isatty(STDERR_FILENO);
     record::PlaybackClock clock(options.rate, options.paused, steady_ns());
@@ -470,7 +491,7 @@ int run_replay(int argc, char** argv) {
         }
         const bool step = clock.step_pending();
         const auto due = SteadyClock::time_point(std::chrono::nanoseconds(*deadline));
-        record::sleep_until_precise(due, std::chrono::microseconds(1000));
+        record::sleep_until_precise(due, spin);
         const std::int64_t at = steady_ns();
         if (!step) lateness.add(static_cast<double>(at - *deadline) * 1e-6);
         if (e.sample->publish()) ++published;
