@@ -237,6 +237,12 @@ TEST(RecordDds, RecordReplayRecordGivesTheSameMessages) {
     publish(domain_a, 60);
     ASSERT_EQ(rec.stop(10s), 0) << rec.log();
   }
+  // record -> info -> replay -> record: info reads the file as it is and
+  // counts what replay then sends.
+  ChildProcess info({POMNET_EXE, "info", a.string()}, (dir / "info.log").string());
+  ASSERT_EQ(info.wait_for_exit(30s), 0) << info.log();
+  EXPECT_NE(info.log().find("complete (summary present)"), std::string::npos) << info.log();
+  EXPECT_NE(info.log().find("120"), std::string::npos) << info.log();
   ChildProcess rec_b(recorder_args(b, domain_b), (dir / "record_b.log").string());
   std::vector<std::string> replay_args = {POMNET_EXE, "replay", a.string(), "--domain", std::to_string(domain_b),
                                           "--profile", kProfile, "--wait", "20", "--rate", "2", "--quiet"};
