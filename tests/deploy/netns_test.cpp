@@ -183,12 +183,10 @@ TEST_P(NetnsLan, RoomAcrossHostsSurvivesALinkCutAndAPrimaryKill) {
                     temp_path("netns-sink.log"));
   ASSERT_TRUE(primary->started() && gateway.started() && rtls.started() && cam_a->started() &&
               cam_b->started() && sink.started());
-  // The standby comes a little later, so its set numbers stay below the primary's.
-  std::this_thread::sleep_for(2s);
-  auto standby = server("fusion2", "100", "standby");
+  std::unique_ptr<ChildProcess> standby;
   auto logs = [&] {
-    return "\nprimary:\n" + primary->log() + "\nstandby:\n" + standby->log() + "\nuwb:\n" + gateway.log() +
-           "\ncam-a:\n" + cam_a->log();
+    return "\nprimary:\n" + primary->log() + "\nstandby:\n" + (standby ? standby->log() : "(not started)") +
+           "\nuwb:\n" + gateway.log() + "\ncam-a:\n" + cam_a->log();
   };
 
   auto doctor = [&](const std::string& name) {
@@ -209,6 +207,10 @@ TEST_P(NetnsLan, RoomAcrossHostsSurvivesALinkCutAndAPrimaryKill) {
   EXPECT_GT(rate_of(out, R"(silhouettes/s\): a [0-9.]+ b ([0-9.]+))"), 15.0) << out;
   EXPECT_GT(rate_of(out, R"(readings/s\): 7 ([0-9.]+))"), 2.0) << "from edge-uwb\n" << out << logs();
   EXPECT_GT(rate_of(out, R"(detections: ([0-9.]+) sets/s)"), 10.0) << out << logs();
+  // The standby starts once the primary publishes, so its set numbers stay
+  // below the primary's (that is how analyse_take_over tells them apart);
+  // the cut and restore below give it time to be up before the kill.
+  standby = server("fusion2", "100", "standby");
 
   // Camera box a's link goes down: a is missing, the room goes on with b.
   ASSERT_TRUE(lan.link("cam-a", false));
@@ -228,6 +230,12 @@ TEST_P(NetnsLan, RoomAcrossHostsSurvivesALinkCutAndAPrimaryKill) {
   if (code != 0) std::tie(code, out) = doctor("restored-again");
   EXPECT_EQ(code, 0) << out;
   EXPECT_GT(rate_of(out, R"(detections: ([0-9.]+) sets/s)"), 10.0) << out;
+
+  // Both servers write the room's detections, the primary stronger.
+  EXPECT_NE(out.find("detections writers (ownership, strongest live one is used): primary strength 200, standby "
+                     "strength 100\n"),
+            std::string::npos)
+      << out << logs();
 
   // The primary fusion server dies: the standby's sets reach the sink.
   const std::int64_t kill_ns = deploy_test::now_ns();
