@@ -5,6 +5,8 @@
 //  - the fusion server's offline mode solves the recording (--mcap) and gets
 //    the live run's detections (same sets, same counts, positions within the
 //    tolerance), byte-identical on every run; --no-uwb re-solves it;
+//  - `pomnet replay` of its silhouettes and UWB into a fresh fusion server
+//    (another domain) gives the live detections too;
 //  - the Foxglove view channels decode with protobuf from the FileDescriptorSet
 //    stored in the file: the Grid has one cell per map cell, the SceneUpdate a
 //    person where the detections put one.
@@ -102,7 +104,31 @@ double dbl(const pb::Message& m, const char* field) {
   return m.GetReflection()->GetDouble(m, m.GetDescriptor()->FindFieldByName(field));
 }
 
-TEST(RecordRoundTrip, LiveRunRecordedThenSolvedOfflineGivesTheSameDetections) {
+// Every live set solved with all four cameras must be found among `other`
+// (set time -> detections) with as many detections, each within kTolerance;
+// 90 % of them at least (the rest: a set that missed a camera's frame).
+void expect_live_sets_found(const std::map<std::int64_t, std::vector<Row>>& live_sets,
+                            const std::map<std::int64_t, std::size_t>& live_cameras,
+                            const std::map<std::int64_t, std::vector<Row>>& other, const char* how) {
+  std::size_t compared = 0, same = 0;
+  for (const auto& [t, rows] : live_sets) {
+    if (live_cameras.at(t) != 4) continue;  // a set solved at the deadline with a camera missing
+    const auto it = other.find(t);
+    if (it == other.end() && rows.empty()) continue;  // an empty set has no CSV row
+    ++compared;
+    if (it == other.end() || it->second.size() != rows.size()) continue;
+    bool all = true;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      all &= std::hypot(rows[k].x - it->second[k].x, rows[k].y - it->second[k].y) <= kTolerance;
+    same += all;
+  }
+  std::printf("live sets with 4 cameras: %zu, found %s with the same detections: %zu\n", compared, how, same);
+  ASSERT_GE(compared, 5u);
+  EXPECT_GE(static_cast<double>(same), 0.9 * static_cast<double>(compared))
+      << same << " of " << compared << " live sets found " << how;
+}
+
+TEST(RecordRoundTrip, LiveRunRecordedThenSolvedOfflineOrReplayedGivesTheSameDetections) {
   const fs::path dir = fs::path(POMNET_BINARY_DIR) / "tests" / "record" / "tmp" / ("live_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -237,22 +263,39 @@ TEST(RecordRoundTrip, LiveRunRecordedThenSolvedOfflineGivesTheSameDetections) {
   EXPECT_GT(no_uwb.size(), 30u);
 
   const auto solved = read_estimates(dir / "a.csv");
-  std::size_t compared = 0, same = 0;
-  for (const auto& [t, rows] : live_sets) {
-    if (live_cameras[t] != 4) continue;  // a set solved at the deadline with a camera missing
-    const auto it = solved.find(t);
-    if (it == solved.end() && rows.empty()) continue;  // an empty set has no CSV row
-    ++compared;
-    if (it == solved.end() || it->second.size() != rows.size()) continue;
-    bool all = true;
-    for (std::size_t k = 0; k < rows.size(); ++k)
-      all &= std::hypot(rows[k].x - it->second[k].x, rows[k].y - it->second[k].y) <= kTolerance;
-    same += all;
+  expect_live_sets_found(live_sets, live_cameras, solved, "offline");
+
+  // Replayed over DDS into a fresh fusion server (silhouettes and UWB only,
+  // another domain): the live detections again.
+  const int replay_domain = 220 + static_cast<int>(::getpid()) % 10;
+  const std::vector<std::string> dds2{"--profile", kProfile, "--domain", std::to_string(replay_domain)};
+  auto with_dds2 = [&](std::vector<std::string> v) {
+    v.insert(v.end(), dds2.begin(), dds2.end());
+    return v;
+  };
+  const fs::path replayed = dir / "replayed.mcap";
+  ChildProcess rec2(with_dds2({POMNET_EXE, "record", "--out", replayed.string(), "--quiet", "--topics",
+                               "pomnet/detections"}),
+                    (dir / "record2.log").string());
+  ChildProcess server2(with_dds2({POMNET_FUSION_SERVER, "--room", kRoom}), (dir / "server2.log").string());
+  ChildProcess replay(with_dds2({POMNET_EXE, "replay", live.string(), "--topics", "pomnet/silhouettes,pomnet/uwb",
+                                 "--wait", "20", "--quiet"}),
+                      (dir / "replay.log").string());
+  const auto replay_code = replay.wait_for_exit(120s);
+  EXPECT_TRUE(replay_code && *replay_code == 0) << replay.log();
+  std::this_thread::sleep_for(1500ms);  // the last sets and their recording
+  ASSERT_EQ(server2.stop(10s), 0) << server2.log();
+  ASSERT_EQ(rec2.stop(10s), 0) << rec2.log();
+  auto file2 = mcap::read_file(replayed.string());
+  ASSERT_TRUE(file2.ok()) << file2.error();
+  std::map<std::int64_t, std::vector<Row>> replayed_sets;
+  for (const auto& m : file2->messages) {
+    pomnet::Detections d;
+    ASSERT_TRUE(record::from_cdr(m.data, d));
+    auto& rows = replayed_sets[d.set_time_ns()];
+    for (const auto& det : d.detections()) rows.push_back({det.x(), det.y()});
   }
-  std::printf("live sets with 4 cameras: %zu, found offline with the same detections: %zu\n", compared, same);
-  ASSERT_GE(compared, 5u);
-  EXPECT_GE(static_cast<double>(same), 0.9 * static_cast<double>(compared))
-      << same << " of " << compared << " live sets found offline";
+  expect_live_sets_found(live_sets, live_cameras, replayed_sets, "replayed into a fresh server");
   fs::remove_all(dir);
 }
 
