@@ -3,7 +3,9 @@
 // own edge publisher; nothing of the first room restarted or reconfigured).
 // A person stands at a different place in each. Each room's Detections,
 // read in that room's partition, come only from that room and show only
-// that room's person; and `pomnet doctor` lists both rooms apart.
+// that room's person; and `pomnet doctor` lists both rooms apart, each with
+// its server's detections (exclusive ownership is per room key: servers of
+// different rooms never shadow each other).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -80,6 +82,17 @@ TEST(RoomIsolation, TwoRoomsOnOneDomainNeverMixAndAddingOneTouchesNothingElse) {
   EXPECT_EQ(*doctor_code, 0) << out;
   EXPECT_NE(out.find("room test-room\n"), std::string::npos) << out;
   EXPECT_NE(out.find("room other-room\n"), std::string::npos) << out;
+  // One reader of both rooms (the doctor, partition pomnet.room.*) gets both
+  // servers' detections: ownership is per room (the key), so two servers of
+  // equal strength on different rooms never shadow each other.
+  for (const std::string room : {"test-room", "other-room"}) {
+    const auto at = out.find("room " + room + "\n");
+    ASSERT_NE(at, std::string::npos) << out;
+    const std::string section = out.substr(at, out.find("\nroom ", at + 1) - at);
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(section, m, std::regex(R"(detections: ([0-9.]+) sets/s)"))) << section;
+    EXPECT_GT(std::stod(m[1]), 10.0) << section;
+  }
 
   EXPECT_EQ(server2.stop(3s).value_or(-1), 0) << server2.log();
   EXPECT_EQ(server1.stop(3s).value_or(-1), 0) << server1.log();
