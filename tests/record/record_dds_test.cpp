@@ -4,10 +4,16 @@
 // gives info a clear error.
 #include <gtest/gtest.h>
 #include <pthread.h>
+#include <pty.h>
+#include <sys/wait.h>
 #include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <mutex>
+#include <cstring>
+#include <csignal>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -269,6 +275,72 @@ TEST(RecordDds, RecordReplayRecordGivesTheSameMessages) {
   const double span_a = (fa->statistics.message_end_time - fa->statistics.message_start_time) * 1e-9;
   const double span_b = (fb->statistics.message_end_time - fb->statistics.message_start_time) * 1e-9;
   EXPECT_NEAR(span_b, span_a / 2, 0.05 + span_a * 0.1) << span_a << " " << span_b;
+}
+
+// The keys of a real terminal: replay started --paused under a pseudo-
+// terminal publishes nothing until `s` steps one message at a time, and `q`
+// quits (exit 0, its summary counting the three steps).
+TEST(RecordDds, ReplayIsDrivenFromTheKeyboardOfATerminal) {
+  const auto dir = temp_dir("keys");
+  const int domain_a = unique_domain(6), domain_b = unique_domain(7);
+  const fs::path a = dir / "a.mcap", b = dir / "b.mcap";
+  {
+    ChildProcess rec(recorder_args(a, domain_a), (dir / "record_a.log").string());
+    publish(domain_a, 10);
+    ASSERT_EQ(rec.stop(10s), 0) << rec.log();
+  }
+  ChildProcess rec_b(recorder_args(b, domain_b), (dir / "record_b.log").string());
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0) << "forkpty: " << std::strerror(errno);
+  if (pid == 0) {
+    const std::string domain = std::to_string(domain_b);
+    execl(POMNET_EXE, POMNET_EXE, "replay", a.c_str(), "--paused", "--wait", "20", "--domain", domain.c_str(),
+          "--profile", kProfile.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::string screen;  // everything replay wrote to its terminal
+  std::mutex screen_mutex;
+  std::thread drain([&] {
+    char buf[512];
+    ssize_t n = 0;
+    while ((n = ::read(master, buf, sizeof buf)) > 0) {
+      std::lock_guard lock(screen_mutex);
+      screen.append(buf, static_cast<std::size_t>(n));
+    }
+  });
+  auto screen_has = [&](const std::string& text) {
+    std::lock_guard lock(screen_mutex);
+    return screen.find(text) != std::string::npos;
+  };
+  auto wait_for = [&](const std::string& text, std::chrono::seconds limit) {
+    const auto until = std::chrono::steady_clock::now() + limit;
+    while (!screen_has(text) && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(50ms);
+    return screen_has(text);
+  };
+  EXPECT_TRUE(wait_for("paused", 30s)) << screen;
+  std::this_thread::sleep_for(1s);  // paused: nothing goes out meanwhile
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(::write(master, "s", 1), 1);
+    std::this_thread::sleep_for(300ms);
+  }
+  ASSERT_EQ(::write(master, "q", 1), 1);
+  int status = 0;
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  pid_t done = 0;
+  while ((done = ::waitpid(pid, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(50ms);
+  if (done == 0) ::kill(pid, SIGKILL), ::waitpid(pid, &status, 0);
+  drain.join();
+  ::close(master);
+  EXPECT_EQ(done, pid) << "replay did not quit on q\n" << screen;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << screen;
+  EXPECT_TRUE(screen_has("published 3, failed 0")) << screen;
+  std::this_thread::sleep_for(300ms);
+  ASSERT_EQ(rec_b.stop(10s), 0) << rec_b.log();
+  auto fb = mcap::read_file(b.string());
+  ASSERT_TRUE(fb.ok()) << fb.error();
+  EXPECT_EQ(fb->messages.size(), 3u);
 }
 
 TEST(RecordDds, FullDiskIsAClearError) {
