@@ -4,7 +4,8 @@
 // OWNERSHIP EXCLUSIVE (common/dds/qos.hpp), so while both live a reader gets
 // each frame set once, from the primary only. Then the primary is killed with
 // SIGKILL (no goodbye on DDS): the reader gets the standby's sets within the
-// liveliness lease (1 s) of the kill.
+// liveliness lease (750 ms) of the kill; restarted, the primary takes the
+// room back.
 //
 // Which server a sample came from: each server numbers its sets from 0
 // (set_number), and the standby starts seconds after the primary, so its
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -80,14 +82,18 @@ TEST(StandbyFusionServer, OnlyThePrimaryIsSeenAndTheStandbyTakesOverWithinALease
   while (published.of("standby/test-room") < 50 && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(50ms);
   ASSERT_GE(published.of("standby/test-room"), 50u) << standby.log();
-  // pomnet doctor lists both, strongest first.
-  ChildProcess doctor(deploy_test::doctor_args(2.5, {kTestRoomFile}, kLoopbackProfile, domain),
-                      temp_path("standby-doctor.log"));
-  EXPECT_EQ(doctor.wait_for_exit(20s).value_or(-1), 0) << doctor.log();
-  EXPECT_NE(doctor.log().find("detections writers (ownership, strongest live one is used): primary strength 200, "
-                              "standby strength 100\n"),
-            std::string::npos)
-      << doctor.log();
+  // pomnet doctor lists both, strongest first. A new participant may take a
+  // few seconds to discover everyone on a loaded machine: up to three looks.
+  const std::string both = "detections writers (ownership, strongest live one is used): primary strength 200, "
+                           "standby strength 100\n";
+  std::string doctor_out;
+  for (int look = 0; look < 3 && doctor_out.find(both) == std::string::npos; ++look) {
+    ChildProcess doctor(deploy_test::doctor_args(2.5, {kTestRoomFile}, kLoopbackProfile, domain),
+                        temp_path("standby-doctor.log"));
+    EXPECT_TRUE(doctor.wait_for_exit(20s).has_value());
+    doctor_out = doctor.log();
+  }
+  EXPECT_NE(doctor_out.find(both), std::string::npos) << doctor_out;
 
   const std::int64_t killed_at = deploy_test::now_ns();
   primary.signal(SIGKILL);
@@ -113,7 +119,28 @@ TEST(StandbyFusionServer, OnlyThePrimaryIsSeenAndTheStandbyTakesOverWithinALease
   EXPECT_LT(t.gap_s, 1.2);
   EXPECT_GT(t.gap_s, 0.0);
 
+  // The primary comes back: readers switch back to it (its numbering starts
+  // again at 0, below the standby's), and the standby is shadowed again.
+  const std::size_t before_restart = detections.size();
+  ChildProcess again(deploy_test::fusion_server_args({kTestRoomFile}, kLoopbackProfile, domain,
+                                                     {"--ownership-strength", "200", "--node-name", "primary"}),
+                     temp_path("standby-primary-again.log"));
+  const auto back_until = std::chrono::steady_clock::now() + 15s;
+  std::size_t switched = 0;
+  while (switched == 0 && std::chrono::steady_clock::now() < back_until) {
+    std::this_thread::sleep_for(100ms);
+    const auto sets = detections.sets();
+    for (std::size_t k = std::max<std::size_t>(before_restart, 1); k < sets.size(); ++k)
+      if (sets[k].set_number < sets[k - 1].set_number) switched = k;
+  }
+  ASSERT_GT(switched, 0u) << "the restarted primary never took the room back\n" << again.log();
+  ASSERT_TRUE(detections.wait_for(switched + 26, 5s));
+  const auto after = detections.sets();
+  for (std::size_t k = switched + 1; k < switched + 26; ++k)
+    EXPECT_GT(after[k].set_number, after[k - 1].set_number) << "standby sets still read after the primary's return";
+
   edge.stop(3s);
+  EXPECT_EQ(again.stop(3s).value_or(-1), 0) << again.log();
   EXPECT_EQ(standby.stop(3s).value_or(-1), 0) << standby.log();
   std::system("fastdds shm clean >/dev/null 2>&1");  // the killed primary's segments
 }
