@@ -29,10 +29,11 @@ struct Feeder {
   std::vector<std::vector<std::uint8_t>> keep;  // RLE bytes outlive the call
 
   bool send(const std::string& camera, TimeNs t, const std::vector<std::uint8_t>& mask, int w = 160,
-            int h = 120) {
+            int h = 120, std::uint64_t frame_number = 0) {
     keep.push_back(rle::encode_mask(mask.data(), w, h, w));
     SilhouetteIn s;
     s.camera = camera;
+    s.frame_number = frame_number;
     s.capture_ns = t;
     s.width = w;
     s.height = h;
@@ -141,6 +142,19 @@ TEST_F(RoomFusionTest, BadSilhouettesAreDroppedAndCounted) {
   EXPECT_EQ(fusion_->poll(ms(1001)).size(), 1u);
   EXPECT_FALSE(feed.send("b", ms(1001), empty));
   EXPECT_EQ(status_.counter_value("dropped_late"), 1u);
+}
+
+TEST_F(RoomFusionTest, FramesThatNeverCameAreCounted) {
+  Feeder feed{*fusion_, {}};
+  const auto empty = ideal_mask(room_, 0, {});
+  EXPECT_TRUE(feed.send("a", ms(1000), empty, 160, 120, 10));
+  EXPECT_TRUE(feed.send("a", ms(1040), empty, 160, 120, 11));
+  EXPECT_TRUE(feed.send("a", ms(1160), empty, 160, 120, 14));  // 12 and 13 lost
+  EXPECT_EQ(status_.counter_value("frames_missing"), 2u);
+  EXPECT_TRUE(feed.send("b", ms(1160), empty, 160, 120, 3));   // cameras count apart
+  EXPECT_TRUE(feed.send("a", ms(1200), empty, 160, 120, 0));   // the edge restarted
+  EXPECT_TRUE(feed.send("a", ms(1240), empty, 160, 120, 1));
+  EXPECT_EQ(status_.counter_value("frames_missing"), 2u);
 }
 
 TEST_F(RoomFusionTest, UwbOutsideTheRoomOrInvalidIsNotUsed) {

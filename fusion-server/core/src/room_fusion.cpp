@@ -87,8 +87,10 @@ RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bo
     image_width_.push_back(static_cast<int>(c.image_width()));
     image_height_.push_back(static_cast<int>(c.image_height()));
   }
+  last_frame_.resize(camera_ids_.size());
   // Every drop reason shows in NodeStatus from the start, at 0.
   status_.counter("sets_skipped_behind");
+  status_.counter("frames_missing");
   for (const char* reason : {"unknown_camera", "decode_error", "wrong_size", "duplicate", "late",
                              "out_of_order", "uwb_outside_room", "uwb_invalid"})
     status_.counter(std::string("dropped_") + reason);
@@ -103,6 +105,12 @@ bool RoomFusion::add_silhouette(const SilhouetteIn& s, TimeNs arrival_ns) {
     drop("unknown_camera");
     return false;
   }
+  // Gaps in a camera's frame numbers are frames that never came: dropped at
+  // the edge or lost on a best-effort network (a DDS reader gets one writer's
+  // samples in order). A lower number is the edge starting again.
+  auto& last = last_frame_[*index];
+  if (last && s.frame_number > *last + 1) status_.counter("frames_missing").inc(s.frame_number - *last - 1);
+  last = s.frame_number;
   const int vw = view_width_[*index];
   const int vh = view_height_[*index];
   // Edges send the POM view; a full-resolution mask is resampled on decode.

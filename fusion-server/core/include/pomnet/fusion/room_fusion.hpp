@@ -3,7 +3,8 @@
 // frame set out at a time.
 //
 //   add_silhouette  decode the RLE mask into the camera's POM view and hand it
-//                   to the frame aligner (drops counted by reason);
+//                   to the frame aligner (drops counted by reason; gaps in a
+//                   camera's frame numbers counted as frames_missing);
 //   add_uwb         keep the reading in the tag window (readings outside the
 //                   grid plus the room's UWB margin are not used, and counted);
 //   poll / flush    for each ready frame set: the UWB term from each tag's
@@ -113,6 +114,7 @@ class RoomFusion {
   std::vector<pom::Point2> centres_;
   std::vector<std::string> camera_ids_;
   std::vector<int> view_width_, view_height_, image_width_, image_height_;
+  std::vector<std::optional<std::uint64_t>> last_frame_;  // per camera, the last frame number seen
   std::unique_ptr<pom::Solver> solver_;
   align::FrameAligner<Mask> aligner_;
   align::TagWindow tags_;
