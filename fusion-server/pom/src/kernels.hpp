@@ -11,7 +11,35 @@
 // CB_y the column prefix of the view, so nothing is done on rows or columns
 // where no rectangle opens or closes.
 
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
 namespace pomnet::pom::detail {
+
+// Per-column doubles whose element `aligned_index` sits on a 64-byte
+// boundary, so that the vector kernels' 8-column steps at columns x with
+// x % 8 == 0 never straddle two cache lines (split loads and stores cost
+// more; with the unmasked whole-vector steps, ~8 % of a 320x240 solve).
+class ColumnBuffer {
+ public:
+  void assign(std::size_t count, double value, std::size_t aligned_index = 0) {
+    constexpr std::size_t kSlack = 64 / sizeof(double);
+    storage_.assign(count + kSlack, value);
+    const auto address = reinterpret_cast<std::uintptr_t>(storage_.data() + aligned_index);
+    offset_ = ((64 - address % 64) % 64) / sizeof(double);
+    count_ = count;
+  }
+  void fill(double value) { std::fill(data(), data() + count_, value); }
+  double* data() { return storage_.data() + offset_; }
+  const double* data() const { return storage_.data() + offset_; }
+
+ private:
+  std::vector<double> storage_;
+  std::size_t offset_ = 0;
+  std::size_t count_ = 0;
+};
 
 // Columns [x0, x1) where a row changes col by one constant; b1: the sweep's
 // bookkeeping (which of the row's breaks make that constant).

@@ -108,6 +108,54 @@ POMNET_AVX512 void fill_segments_avx512(const Segment* segs, int count, const do
   }
 }
 
+template <bool Masked>
+POMNET_AVX512 inline __m512d load_lanes(const double* p, __mmask8 k) {
+  if constexpr (Masked) return _mm512_maskz_loadu_pd(k, p);
+  return _mm512_loadu_pd(p);
+}
+
+template <bool Masked>
+POMNET_AVX512 inline void store_lanes(double* p, __mmask8 k, __m512d v) {
+  if constexpr (Masked) _mm512_mask_storeu_pd(p, k, v);
+  else _mm512_storeu_pd(p, v);
+}
+
+// One step of sweep_run over the 8 columns from x: lanes in k only; cb points
+// at column x's entry of the run's view prefixes. Masked
+// is true only for a run's last, partial vector: masked stores are slow on
+// some CPUs (AMD Zen 4 among them), and the full vectors need no mask.
+template <bool Masked>
+POMNET_AVX512 inline void sweep_step(const double* delta, const double* factor, double* col, double* n,
+                                     double* base, double* basenb, const double* cb, __m512d yv, __m512d low,
+                                     int x, __mmask8 k, double* ip, double* iq, __m512d& cp, __m512d& cq) {
+  const __m512d before = load_lanes<Masked>(col + x, k);
+  const __m512d v = _mm512_add_pd(before, load_lanes<Masked>(delta + x, k));
+  store_lanes<Masked>(col + x, k, v);
+  const __m512d old_n = load_lanes<Masked>(n + x, k);
+  __m512d m = _mm512_mul_pd(old_n, load_lanes<Masked>(factor + x, k));
+  // Near underflow the product loses N (or never gets it back): exp(col).
+  const __mmask8 deep = _mm512_mask_cmp_pd_mask(k, _mm512_min_pd(before, v), low, _CMP_LT_OQ);
+  if (deep) m = _mm512_mask_mov_pd(m, deep, exp8(v));
+  const __m512d dn = _mm512_sub_pd(old_n, m);
+  const __m512d c = load_lanes<Masked>(cb, k);
+  const __m512d b = _mm512_fmadd_pd(dn, yv, load_lanes<Masked>(base + x, k));
+  const __m512d bnb = _mm512_fmadd_pd(dn, c, load_lanes<Masked>(basenb + x, k));
+  store_lanes<Masked>(base + x, k, b);
+  store_lanes<Masked>(basenb + x, k, bnb);
+  store_lanes<Masked>(n + x, k, m);
+  // (Lanes past the run hold garbage, but lane i of a scan only sees lanes <= i.)
+  const __m512d p = _mm512_fmadd_pd(m, yv, b);
+  const __m512d q = _mm512_fmadd_pd(m, c, bnb);
+  const __m512d local_p = scan8(p);
+  const __m512d local_q = scan8(q);
+  store_lanes<Masked>(ip + x + 1, k, _mm512_add_pd(local_p, cp));
+  store_lanes<Masked>(iq + x + 1, k, _mm512_add_pd(local_q, cq));
+  // The running totals carry from vector to vector through one add each (the
+  // same sums, bit for bit, as taking the last lane of the stored prefix).
+  cp = _mm512_add_pd(cp, last_lane(local_p));
+  cq = _mm512_add_pd(cq, last_lane(local_q));
+}
+
 POMNET_AVX512 void sweep_run_avx512(const double* delta, const double* factor, double* col, double* n,
                                     double* base, double* basenb, const double* cb, double y, int x0, int x1,
                                     double* ip, double* iq) {
@@ -117,32 +165,21 @@ POMNET_AVX512 void sweep_run_avx512(const double* delta, const double* factor, d
   const __m512d low = _mm512_set1_pd(-600.0);
   __m512d cp = _mm512_setzero_pd();
   __m512d cq = _mm512_setzero_pd();
-  for (int x = x0; x < x1; x += 8) {
-    const __mmask8 k = lanes(x1 - x);
-    const __m512d before = _mm512_maskz_loadu_pd(k, col + x);
-    const __m512d v = _mm512_add_pd(before, _mm512_maskz_loadu_pd(k, delta + x));
-    _mm512_mask_storeu_pd(col + x, k, v);
-    const __m512d old_n = _mm512_maskz_loadu_pd(k, n + x);
-    __m512d m = _mm512_mul_pd(old_n, _mm512_maskz_loadu_pd(k, factor + x));
-    // Near underflow the product loses N (or never gets it back): exp(col).
-    const __mmask8 deep = _mm512_mask_cmp_pd_mask(k, _mm512_min_pd(before, v), low, _CMP_LT_OQ);
-    if (deep) m = _mm512_mask_mov_pd(m, deep, exp8(v));
-    const __m512d dn = _mm512_sub_pd(old_n, m);
-    const __m512d c = _mm512_maskz_loadu_pd(k, cb + (x - x0));
-    const __m512d b = _mm512_fmadd_pd(dn, yv, _mm512_maskz_loadu_pd(k, base + x));
-    const __m512d bnb = _mm512_fmadd_pd(dn, c, _mm512_maskz_loadu_pd(k, basenb + x));
-    _mm512_mask_storeu_pd(base + x, k, b);
-    _mm512_mask_storeu_pd(basenb + x, k, bnb);
-    _mm512_mask_storeu_pd(n + x, k, m);
-    // (Lanes past x1 hold garbage, but lane i of a scan only sees lanes <= i.)
-    const __m512d p = _mm512_fmadd_pd(m, yv, b);
-    const __m512d q = _mm512_fmadd_pd(m, c, bnb);
-    const __m512d sp = _mm512_add_pd(scan8(p), cp);
-    const __m512d sq = _mm512_add_pd(scan8(q), cq);
-    _mm512_mask_storeu_pd(ip + x + 1, k, sp);
-    _mm512_mask_storeu_pd(iq + x + 1, k, sq);
-    cp = last_lane(sp);
-    cq = last_lane(sq);
+  // Steps at columns x % 8 == 0, where the arrays are 64-byte aligned: a
+  // masked first step from below x0 (lanes before x0 off: zero-masked loads
+  // make their p and q 0 and the prefix starts right), then whole vectors.
+  int x = x0 & ~7;
+  if (x < x0) {
+    const auto head = static_cast<__mmask8>(lanes(x1 - x) & ~lanes(x0 - x));
+    sweep_step<true>(delta, factor, col, n, base, basenb, cb + (x - x0), yv, low, x, head, ip, iq, cp, cq);
+    x += 8;
+  }
+  for (; x + 8 <= x1; x += 8) {
+    sweep_step<false>(delta, factor, col, n, base, basenb, cb + (x - x0), yv, low, x, 0xFF, ip, iq, cp, cq);
+  }
+  if (x < x1) {
+    sweep_step<true>(delta, factor, col, n, base, basenb, cb + (x - x0), yv, low, x, lanes(x1 - x), ip, iq, cp,
+                     cq);
   }
 }
 

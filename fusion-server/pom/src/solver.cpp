@@ -246,7 +246,7 @@ class FastSolver final : public Solver {
         by_row[static_cast<std::size_t>(r.ymin)].push_back(Event{j, k, r.xmin, r.xmax + 1, -1});
         by_row[static_cast<std::size_t>(r.ymax) + 1].push_back(Event{j, k, r.xmin, r.xmax + 1, +1});
       }
-      int cb_size = 0;
+      int cb_size = 8;  // slack before the first run: the first vector step may point up to 7 columns before it
       for (int y = 0; y <= h; ++y) {
         const auto& ev = by_row[static_cast<std::size_t>(y)];
         if (ev.empty()) continue;
@@ -298,6 +298,7 @@ class FastSolver final : public Solver {
         row.seg1 = static_cast<int>(cam.segs.size());
         for (int i = row.run0; i < row.run1; ++i) {
           Run& run = cam.runs[static_cast<std::size_t>(i)];
+          cb_size += ((run.x0 - cb_size) % 8 + 8) % 8;  // cb[x - x0] aligned as the columns are
           run.cb = cb_size;
           cb_size += run.x1 - run.x0;
         }
@@ -306,9 +307,10 @@ class FastSolver final : public Solver {
       cam.cb.assign(static_cast<std::size_t>(cb_size) + 16, 0.0);
       cam.cb_last.assign(cols, 0.0);
       cam.colsum.assign(cols, 0.0);
-      for (auto* v : {&cam.delta, &cam.factor, &cam.col, &cam.n, &cam.base, &cam.basenb, &cam.ip, &cam.iq}) {
-        v->assign(cols, 0.0);
-      }
+      for (auto* v : {&cam.delta, &cam.factor, &cam.col, &cam.n, &cam.base, &cam.basenb}) v->assign(cols, 0.0);
+      // The prefixes are written at x + 1.
+      cam.ip.assign(cols, 0.0, 1);
+      cam.iq.assign(cols, 0.0, 1);
       cam.seg_delta.assign(cam.segs.size() + 8, 0.0);
       cam.seg_factor.assign(cam.segs.size() + 8, 0.0);
       cam.sum_n.assign(cam.cells.size(), 0.0);
@@ -350,11 +352,11 @@ class FastSolver final : public Solver {
     std::vector<Break> breaks;  // by row, sorted by column
     std::vector<Seg> segs;      // by row
     std::vector<double> seg_delta, seg_factor;  // per iteration: change of col, exp of it
-    std::vector<double> cb;     // per frame: column prefixes of the view over each run
+    detail::ColumnBuffer cb;    // per frame: column prefixes of the view over each run
     std::vector<double> cb_last;  // per frame: column sums of the whole view (CB_H)
     std::vector<double> colsum;   // scratch
     double ones = 0;              // per frame: sum of the view
-    std::vector<double> delta, factor, col, n, base, basenb, ip, iq;  // sweep state, per column
+    detail::ColumnBuffer delta, factor, col, n, base, basenb, ip, iq;  // sweep state, per column
     std::vector<double> sum_n, sum_nb;                    // I and J per visible cell
   };
 
@@ -413,10 +415,10 @@ class FastSolver final : public Solver {
     double* basenb = cam.basenb.data();
     double* ip = cam.ip.data();
     double* iq = cam.iq.data();
-    std::fill(cam.col.begin(), cam.col.end(), 0.0);
-    std::fill(cam.n.begin(), cam.n.end(), 1.0);
-    std::fill(cam.base.begin(), cam.base.end(), 0.0);
-    std::fill(cam.basenb.begin(), cam.basenb.end(), 0.0);
+    cam.col.fill(0.0);
+    cam.n.fill(1.0);
+    cam.base.fill(0.0);
+    cam.basenb.fill(0.0);
     const Event* events = cam.events.data();
     const Run* runs = cam.runs.data();
     const double* cb = cam.cb.data();
