@@ -45,6 +45,11 @@ Rooms and solver:
                         live server with the highest strength per room: run a
                         standby for the same rooms with a lower value (e.g. 50);
                         it takes over within ~1 s of the primary's death
+  --keep-sets N         when solving falls behind, solve at most the N newest ready
+                        sets per room and skip older ones, counted as
+                        sets_skipped_behind (default 1: the lowest latency; more
+                        loses fewer sets to a short stall, but keeps an
+                        overloaded server N sets late)
   --duration S          stop by itself after S seconds (default: run until SIGINT/SIGTERM)
 
 DDS:
@@ -126,6 +131,12 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       if (end == value.c_str() || *end != '\0' || n < 0 || n > 2147483647)
         return usage_error("--ownership-strength needs a whole number >= 0, not '" + value + "'");
       a.server.ownership_strength = static_cast<std::uint32_t>(n);
+    } else if (arg == "--keep-sets") {
+      char* end = nullptr;
+      const long n = std::strtol(value.c_str(), &end, 10);
+      if (end == value.c_str() || *end != '\0' || n < 1 || n > 1000)
+        return usage_error("--keep-sets needs a whole number from 1 to 1000, not '" + value + "'");
+      a.server.keep_sets = static_cast<std::size_t>(n);
     } else if (arg == "--node-name") {
       a.server.node_prefix = value;
     } else if (arg == "--duration") {

@@ -144,9 +144,9 @@ class FusionServer::Room {
       for (auto& input : batch) feed(input);
       batch.clear();
       const TimeNs now = clock_.now_ns();
-      // Live: when solving falls behind, the newest set wins (older ones are
+      // Live: when solving falls behind, the newest sets win (older ones are
       // skipped and counted) so that latency stays bounded.
-      for (auto& result : fusion_->poll(now, 1)) publish(result);
+      for (auto& result : fusion_->poll(now, options_.keep_sets)) publish(result);
       report_silence(now);
       if (stopping) break;
     }

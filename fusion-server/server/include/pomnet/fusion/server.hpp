@@ -38,8 +38,14 @@ struct ServerOptions {
   // OWNERSHIP_STRENGTH of the occupancy and detections writers (exclusive
   // ownership, common/dds/qos.hpp): of the servers publishing one room,
   // readers see only the live one with the highest strength. A standby runs
-  // with a lower value and takes over within the 1 s liveliness lease.
+  // with a lower value and takes over within the 750 ms liveliness lease.
   std::uint32_t ownership_strength = 100;
+  // When solving falls behind, at most this many of the newest ready sets
+  // are solved per pass and the older ones are skipped (sets_skipped_behind),
+  // so latency stays bounded. More rides out a thread that waited for a
+  // core, but an overloaded server then runs that many sets late for good
+  // (bench_fusion, 8 rooms: p50 60 ms with 1, 200 ms with 3).
+  std::size_t keep_sets = 1;
 };
 
 class FusionServer {
