@@ -54,6 +54,28 @@ std::string mask_name(std::int64_t frame) {
   return buf;
 }
 
+// One row per detection of each set (frame: the set's frame number when its
+// time is a frame's, else -1), and the totals.
+void write_estimates(const std::vector<SetResult>& results, const std::map<TimeNs, std::int64_t>& frame_of_time,
+                     std::ostream& estimates, OfflineSummary& summary) {
+  for (const auto& r : results) {
+    ++summary.sets;
+    summary.total_iterations += static_cast<std::uint64_t>(r.iterations);
+    const auto it = frame_of_time.find(r.set_time_ns);
+    for (const auto& d : r.detections) {
+      metrics::Detection row;
+      row.frame = it == frame_of_time.end() ? -1 : it->second;
+      row.time_ns = r.set_time_ns;
+      row.pos = {d.detection.position.x, d.detection.position.y};
+      row.p = d.detection.peak_probability;
+      row.tag = d.tag;
+      metrics::write_detection_row(estimates, row);
+      ++summary.detections;
+      if (!d.tag.empty()) ++summary.tagged_detections;
+    }
+  }
+}
+
 }  // namespace
 
 Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input,
@@ -75,22 +97,7 @@ Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input
   OfflineSummary summary;
   std::map<TimeNs, std::int64_t> frame_of_time;
   auto write = [&](const std::vector<SetResult>& results) {
-    for (const auto& r : results) {
-      ++summary.sets;
-      summary.total_iterations += static_cast<std::uint64_t>(r.iterations);
-      const auto it = frame_of_time.find(r.set_time_ns);
-      for (const auto& d : r.detections) {
-        metrics::Detection row;
-        row.frame = it == frame_of_time.end() ? -1 : it->second;
-        row.time_ns = r.set_time_ns;
-        row.pos = {d.detection.position.x, d.detection.position.y};
-        row.p = d.detection.peak_probability;
-        row.tag = d.tag;
-        metrics::write_detection_row(estimates, row);
-        ++summary.detections;
-        if (!d.tag.empty()) ++summary.tagged_detections;
-      }
-    }
+    write_estimates(results, frame_of_time, estimates, summary);
   };
 
   estimates << metrics::kDetectionsHeader << '\n';
@@ -134,22 +141,7 @@ Result<OfflineSummary> run_offline_recorded(RoomFusion& fusion, const RecordedSo
   OfflineSummary summary;
   std::map<TimeNs, std::int64_t> frame_of_time;  // capture time -> frame number, recent ones
   auto write = [&](const std::vector<SetResult>& results) {
-    for (const auto& r : results) {
-      ++summary.sets;
-      summary.total_iterations += static_cast<std::uint64_t>(r.iterations);
-      const auto it = frame_of_time.find(r.set_time_ns);
-      for (const auto& d : r.detections) {
-        metrics::Detection row;
-        row.frame = it == frame_of_time.end() ? -1 : it->second;
-        row.time_ns = r.set_time_ns;
-        row.pos = {d.detection.position.x, d.detection.position.y};
-        row.p = d.detection.peak_probability;
-        row.tag = d.tag;
-        metrics::write_detection_row(estimates, row);
-        ++summary.detections;
-        if (!d.tag.empty()) ++summary.tagged_detections;
-      }
-    }
+    write_estimates(results, frame_of_time, estimates, summary);
   };
   estimates << metrics::kDetectionsHeader << '\n';
   RecordedInput in;

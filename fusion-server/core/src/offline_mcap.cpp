@@ -1,30 +1,14 @@
 #include "pomnet/fusion/offline_mcap.hpp"
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include <algorithm>
 #include <map>
 
-#include "SilhouettePubSubTypes.h"
-#include "UwbReadingPubSubTypes.h"
+#include "pomnet/dds/cdr.hpp"
 #include "pomnet/fusion/convert.hpp"
 #include "pomnet/mcap/mcap.hpp"
 
 namespace pomnet::fusion {
 namespace {
-
-template <typename PubSubType, typename T>
-bool decode(const std::string& bytes, T& out) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<std::uint32_t>(bytes.size());
-  try {
-    return type.deserialize(&payload, &out);
-  } catch (...) {
-    return false;
-  }
-}
 
 enum class Kind { kSilhouette, kUwb };
 
@@ -57,7 +41,7 @@ Result<OfflineSummary> run_offline_mcap(RoomFusion& fusion, const std::string& r
       if (it == wanted.end()) continue;
       in.arrival_ns = static_cast<TimeNs>(m.log_time);
       if (it->second == Kind::kSilhouette) {
-        if (!decode<pomnet::SilhouettePubSubType>(m.data, sil)) {
+        if (!dds::from_cdr(m.data, sil)) {
           ++undecodable;
           continue;
         }
@@ -66,7 +50,7 @@ Result<OfflineSummary> run_offline_mcap(RoomFusion& fusion, const std::string& r
         in.silhouette = from_idl(sil);  // its mask view is re-pointed at mask_bytes
         return true;
       }
-      if (!decode<pomnet::UwbReadingPubSubType>(m.data, uwb)) {
+      if (!dds::from_cdr(m.data, uwb)) {
         ++undecodable;
         continue;
       }

@@ -13,8 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
+#include "pomnet/dds/cdr.hpp"
 #include "pomnet/dds/topics.hpp"
 
 namespace pomnet::record {
@@ -32,29 +31,9 @@ struct TopicInfo {
 };
 const std::vector<TopicInfo>& all_topics();
 
-// CDR bytes of a sample, as Fast DDS puts them on the wire.
-template <typename T>
-std::string to_cdr(const T& sample) {
-  typename dds::TopicTraits<T>::PubSubType type;
-  void* p = const_cast<T*>(&sample);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(p)());
-  if (!type.serialize(p, &payload)) return {};
-  return std::string(reinterpret_cast<const char*>(payload.data), payload.length);
-}
-
-// Decodes CDR bytes; false when they do not decode as T.
-template <typename T>
-bool from_cdr(const std::string& bytes, T& out) {
-  typename dds::TopicTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<std::uint32_t>(bytes.size());
-  try {
-    return type.deserialize(&payload, &out);
-  } catch (...) {
-    return false;
-  }
-}
+// CDR bytes of a sample and back (pomnet/dds/cdr.hpp).
+using dds::from_cdr;
+using dds::to_cdr;
 
 // The time a sample carries (capture or set time, UTC ns) and its room.
 inline std::int64_t sample_time(const pomnet::Silhouette& s) { return s.capture_time_ns(); }
