@@ -20,11 +20,11 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
-#include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "../support/walking_frames.hpp"
 #include "Detections.h"
 #include "Silhouette.h"
 #include "pomnet/clock.hpp"
@@ -48,31 +48,6 @@ struct Args {
   std::string profile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
   int domain = 88;
 };
-
-// Frames of three people walking, per camera, RLE coded: [camera][frame].
-std::vector<std::vector<std::vector<std::uint8_t>>> make_frames(const config::Room& room, int count) {
-  std::mt19937 rng(7);
-  std::vector<std::vector<std::vector<std::uint8_t>>> out(room.cameras_size());
-  for (int c = 0; c < room.cameras_size(); ++c) {
-    const auto cam = geometry::CameraModel::from_config(room.cameras(c));
-    const int w = cam->view_width(), h = cam->view_height();
-    for (int f = 0; f < count; ++f) {
-      std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-      const double t = f * 0.04;
-      const Eigen::Vector2d people[] = {{1.5 + 0.5 * std::sin(t), 1.5}, {3.5, 3.0 + 0.8 * std::cos(t)},
-                                        {5.5 - 0.4 * t / 4, 5.0}};
-      for (const auto& p : people) {
-        const PomRect r = geometry::person_rectangle(*cam, p);
-        for (int y = r.ymin; r.visible() && y <= r.ymax; ++y)
-          for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
-      }
-      std::uniform_int_distribution<std::size_t> pixel(0, mask.size() - 1);
-      for (std::size_t n = 0; n < mask.size() / 100; ++n) mask[pixel(rng)] ^= 1;
-      out[c].push_back(rle::encode_mask(mask.data(), w, h, w));
-    }
-  }
-  return out;
-}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
@@ -119,7 +94,8 @@ int bench_main(int argc, char** argv) {
     }
     rooms.push_back(*valid);
   }
-  const auto frames = make_frames(rooms[0], 100);
+  std::vector<std::vector<std::vector<std::uint8_t>>> frames;  // [camera][frame]
+  for (int c = 0; c < rooms[0].cameras_size(); ++c) frames.push_back(bench::walking_frames(rooms[0], c, 100, 25));
   const int cameras = rooms[0].cameras_size() - (a.missing_camera ? 1 : 0);
 
   dds::Participant server_side({.domain_id = a.domain, .profile_file = a.profile, .profile_name = {}, .name = "bench-server"});

@@ -53,7 +53,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <random>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -66,6 +65,7 @@
 #include "Detections.h"
 #include "NodeStatus.h"
 #include "Silhouette.h"
+#include "../support/walking_frames.hpp"
 #include "pomnet/child_process.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
@@ -94,30 +94,6 @@ std::int64_t now_ns() { return SystemClock::instance().now_ns(); }
 
 // ---------------------------------------------------------------- publisher
 
-// Frames of three people walking seen by one camera, RLE coded.
-std::vector<std::vector<std::uint8_t>> make_frames(const config::Room& room, int camera, int count, int fps) {
-  std::mt19937 rng(7 + static_cast<unsigned>(camera));
-  auto cam = geometry::CameraModel::from_config(room.cameras(camera));
-  if (!cam) throw std::runtime_error(cam.error());
-  const int w = cam->view_width(), h = cam->view_height();
-  std::vector<std::vector<std::uint8_t>> out;
-  for (int f = 0; f < count; ++f) {
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-    const double t = f / static_cast<double>(fps);
-    const Eigen::Vector2d people[] = {{1.5 + 0.5 * std::sin(t), 1.5}, {3.5, 3.0 + 0.8 * std::cos(t)},
-                                      {5.5 - 0.1 * t, 5.0}};
-    for (const auto& p : people) {
-      const PomRect r = geometry::person_rectangle(*cam, p);
-      for (int y = r.ymin; r.visible() && y <= r.ymax; ++y)
-        for (int x = r.xmin; x <= r.xmax; ++x) mask[static_cast<std::size_t>(y) * w + x] = 1;
-    }
-    std::uniform_int_distribution<std::size_t> pixel(0, mask.size() - 1);
-    for (std::size_t n = 0; n < mask.size() / 100; ++n) mask[pixel(rng)] ^= 1;
-    out.push_back(rle::encode_mask(mask.data(), w, h, w));
-  }
-  return out;
-}
-
 // --publish ROOMFILE CAMERA START_NS SECONDS FPS PROFILE DOMAIN: one camera box.
 int run_publisher(char** argv) {
   const std::string room_file = argv[0], camera_id = argv[1];
@@ -131,7 +107,7 @@ int run_publisher(char** argv) {
   }
   int c = 0;
   while (c < room->cameras_size() && room->cameras(c).id() != camera_id) ++c;
-  const auto frames = make_frames(*room, c, 100, fps);
+  const auto frames = bench::walking_frames(*room, c, 100, fps);
   dds::Participant participant({.domain_id = std::stoi(argv[6]), .profile_file = argv[5], .profile_name = {},
                                 .name = "scale-camera-" + room->id() + "-" + camera_id});
   dds::Writer<pomnet::Silhouette> writer(participant,
