@@ -321,10 +321,10 @@ TEST(RecordDds, ReplayIsDrivenFromTheKeyboardOfATerminal) {
   EXPECT_TRUE(wait_for("paused", 30s)) << screen;
   std::this_thread::sleep_for(1s);  // paused: nothing goes out meanwhile
   for (int i = 0; i < 3; ++i) {
-    ASSERT_EQ(::write(master, "s", 1), 1);
+    EXPECT_EQ(::write(master, "s", 1), 1);
     std::this_thread::sleep_for(300ms);
   }
-  ASSERT_EQ(::write(master, "q", 1), 1);
+  EXPECT_EQ(::write(master, "q", 1), 1);  // EXPECT: the drain thread must be joined below
   int status = 0;
   const auto until = std::chrono::steady_clock::now() + 30s;
   pid_t done = 0;
