@@ -175,12 +175,7 @@ int run_app(const AppOptions& options) {
                node, last.frames_in, last.published, last.warmup, last.dropped_total(), last.processing_ms_p50,
                last.processing_ms_p99);
   if (dds_sink) dds_sink->close();
-  if (reporter) {
-    reporter->stop();  // publishes the last heartbeat, state "stopped"
-    // It is reliable: give matched monitors a moment to acknowledge it
-    // before the writer goes (an unacknowledged sample dies with it).
-    reporter->writer().get().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 300'000'000));
-  }
+  if (reporter) reporter->stop();  // the last heartbeat, state "stopped", acknowledged
   reporter.reset();
   dds_sink.reset();
   participant.reset();

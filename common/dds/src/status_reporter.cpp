@@ -76,6 +76,10 @@ void StatusReporter::stop() {
   if (thread_.joinable()) thread_.join();
   registry_.set_state("stopped");
   publish_now();
+  // It is reliable: give matched monitors a moment to acknowledge the last
+  // heartbeat before the writer goes (an unacknowledged sample dies with it,
+  // and the process's "stopped" would never be seen).
+  writer_.get().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 300'000'000));
   std::lock_guard lock(mutex_);
   stopped_ = true;
 }

@@ -44,7 +44,8 @@ class StatusReporter {
   StatusReporter& operator=(const StatusReporter&) = delete;
 
   void start();  // starts the periodic thread
-  // Publishes "stopped" once and joins the thread; idempotent.
+  // Publishes "stopped" once (waiting up to 0.3 s for matched readers to
+  // acknowledge it) and joins the thread; idempotent.
   void stop();
   // Builds and publishes one heartbeat now; false when DDS refused it.
   bool publish_now();
