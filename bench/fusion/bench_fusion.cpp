@@ -11,7 +11,8 @@
 //   bench_fusion [--rooms N] [--view WxH] [--seconds S] [--missing-camera]
 //                [--keep-sets N] [--profile FILE] [--domain N]
 // A room is "sustained" when it published >= 95 % of the frame sets sent
-// with no set skipped for being behind.
+// with no set skipped for being behind. "solve" is the median CPU time of
+// the solver per set (last ten seconds), "iter" the last set's iterations.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -148,7 +149,8 @@ int bench_main(int argc, char** argv) {
 
   int sustained = 0;
   std::vector<double> all;
-  std::printf("%-9s %8s %8s %8s %10s %10s\n", "room", "sent", "solved", "skipped", "p50 [ms]", "p99 [ms]");
+  std::printf("%-9s %8s %8s %8s %10s %10s %12s %6s\n", "room", "sent", "solved", "skipped", "p50 [ms]", "p99 [ms]",
+              "solve [ms]", "iter");
   for (std::size_t r = 0; r < rooms.size(); ++r) {
     const auto& status = server.room_status(r);
     const auto solved = status.counter_value("sets_published");
@@ -161,9 +163,10 @@ int bench_main(int argc, char** argv) {
     all.insert(all.end(), lat.begin(), lat.end());
     const bool ok = solved >= static_cast<std::uint64_t>(sets * 95 / 100) && skipped == 0;
     sustained += ok ? 1 : 0;
-    std::printf("%-9s %8d %8llu %8llu %10.1f %10.1f %s\n", rooms[r].id().c_str(), sets,
+    std::printf("%-9s %8d %8llu %8llu %10.1f %10.1f %12.1f %6.0f %s\n", rooms[r].id().c_str(), sets,
                 static_cast<unsigned long long>(solved), static_cast<unsigned long long>(skipped),
-                percentile(lat, 0.5), percentile(lat, 0.99), ok ? "sustained" : "falls behind");
+                percentile(lat, 0.5), percentile(lat, 0.99), status.gauge_value("solve_cpu_ms_p50"),
+                status.gauge_value("iterations"), ok ? "sustained" : "falls behind");
   }
   std::printf("all rooms: latency p50 %.1f ms, p99 %.1f ms; %d of %d rooms sustained 25 frames/s\n",
               percentile(all, 0.5), percentile(all, 0.99), sustained, a.rooms);

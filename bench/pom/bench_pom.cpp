@@ -8,7 +8,6 @@
 // iterations, the ratio, the largest difference, peak RSS and whether each
 // target holds (judged on CPU time, best of --repeat solves per frame). Run it pinned to one core: taskset -c 1 bench_pom.
 #include <sys/resource.h>
-#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,6 +22,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/pom/solver.hpp"
@@ -41,9 +41,7 @@ struct Scene {
 };
 
 double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+  return static_cast<double>(thread_cpu_ns()) / 1e6;
 }
 
 struct Figures {

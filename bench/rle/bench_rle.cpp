@@ -14,7 +14,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <random>
@@ -25,6 +24,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pomnet/clock.hpp"
 #include "pomnet/rle.hpp"
 
 namespace {
@@ -35,9 +35,7 @@ using Bytes = std::vector<std::uint8_t>;
 // CPU time of this thread in microseconds: the machine the figures come from
 // may be shared, and wall time would count other processes' slices.
 double cpu_us() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) / 1e3;
+  return static_cast<double>(pomnet::thread_cpu_ns()) / 1e3;
 }
 
 // ---------------------------------------------------------------------------

@@ -5,7 +5,6 @@
 // OpenCV's thread pool) as camera frames/s and as a multiple of real time.
 // Usage: bench_sim [seconds of scenario] [scenario file] (default 4 s,
 // deploy/scenarios/paper.textproto).
-#include <time.h>
 
 #include <chrono>
 #include <cstdio>
@@ -16,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "pomnet/clock.hpp"
 #include "pomnet/sim/simulator.hpp"
 
 using namespace pomnet;
@@ -26,9 +26,7 @@ static double since(Steady::time_point t) { return std::chrono::duration<double>
 // This thread's CPU time, s: the stage costs below are CPU time, so that they
 // mean something on a shared, loaded machine.
 static double cpu_now() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  return ns_to_seconds(thread_cpu_ns());
 }
 
 int main(int argc, char** argv) {

@@ -13,7 +13,6 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/socket.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "pomnet/clock.hpp"
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/edge_uwb/dds_sink.hpp"
 
@@ -42,9 +42,7 @@ void pin(int cpu) {
 }
 
 double thread_cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+  return ns_to_seconds(thread_cpu_ns());
 }
 
 double pct(std::vector<std::int64_t> v, double q) {

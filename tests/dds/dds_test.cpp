@@ -369,6 +369,9 @@ TEST(StatusRegistry, CountsFromManyThreads) {
   EXPECT_EQ(registry.counter_value("x"), 40000u);
   EXPECT_EQ(&registry.counter("x"), &c);
   EXPECT_EQ(registry.counter_value("never"), 0u);
+  registry.gauge("g").set(2.5);
+  EXPECT_EQ(registry.gauge_value("g"), 2.5);
+  EXPECT_EQ(registry.gauge_value("never"), 0.0);
   for (int i = 0; i < 40; ++i) registry.add_error("e" + std::to_string(i));
   const auto snap = registry.snapshot();
   ASSERT_EQ(snap.errors.size(), StatusRegistry::kMaxErrors);

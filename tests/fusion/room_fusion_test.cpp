@@ -76,6 +76,7 @@ TEST_F(RoomFusionTest, FindsOnePersonWhereTheMasksPutHer) {
   EXPECT_GT(d.peak_probability, 0.5);
   EXPECT_TRUE(s.detections[0].tag.empty());  // no UWB reading
   EXPECT_GT(s.iterations, 0);
+  EXPECT_GT(s.solve_cpu_ns, 0);  // the solver's cost, for the server's solve_cpu_ms gauges
   EXPECT_EQ(status_.counter_value("sets_solved"), 1u);
 }
 

@@ -1,5 +1,7 @@
 #include "pomnet/clock.hpp"
 
+#include <time.h>
+
 #include <chrono>
 #include <thread>
 
@@ -14,6 +16,12 @@ TimeNs SystemClock::now_ns() const {
 void SystemClock::sleep_until(TimeNs t) {
   std::this_thread::sleep_until(std::chrono::system_clock::time_point(
       std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::nanoseconds(t))));
+}
+
+TimeNs thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * kNsPerSecond + ts.tv_nsec;
 }
 
 SystemClock& SystemClock::instance() {

@@ -24,6 +24,12 @@ std::uint64_t StatusRegistry::counter_value(std::string_view name) const {
   return it == counters_.end() ? 0 : it->second->value();
 }
 
+double StatusRegistry::gauge_value(std::string_view name) const {
+  std::lock_guard lock(mutex_);
+  auto it = gauges_.find(name);
+  return it == gauges_.end() ? 0 : it->second->value();
+}
+
 void StatusRegistry::add_error(std::string message) {
   std::lock_guard lock(mutex_);
   errors_.push_back(std::move(message));

@@ -217,7 +217,10 @@ SetResult RoomFusion::solve(align::FrameSet<Mask>& set) {
   pom::Frame frame;
   frame.views = views_;
   frame.constant_term = uwb_term_;
-  if (const Status s = solver_->solve(frame, solution_); !s) {
+  const TimeNs cpu_before = thread_cpu_ns();
+  const Status solved = solver_->solve(frame, solution_);
+  out.solve_cpu_ns = thread_cpu_ns() - cpu_before;
+  if (const Status& s = solved; !s) {
     status_.counter("solve_errors").inc();
     status_.add_error("room '" + room_.id() + "' set " + std::to_string(out.set_number) + ": " +
                       s.message);

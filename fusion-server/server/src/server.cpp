@@ -177,6 +177,9 @@ class FusionServer::Room {
     latency_ms_.add(static_cast<double>(detections.latency_ns()) / 1e6);
     status_.gauge("latency_ms_p50").set(latency_ms_.percentile(0.5));
     status_.gauge("latency_ms_p99").set(latency_ms_.percentile(0.99));
+    solve_ms_.add(static_cast<double>(result.solve_cpu_ns) / 1e6);
+    status_.gauge("solve_cpu_ms_p50").set(solve_ms_.percentile(0.5));
+    status_.gauge("solve_cpu_ms_p99").set(solve_ms_.percentile(0.99));
     status_.gauge("iterations").set(result.iterations);
     status_.gauge("cameras_used").set(static_cast<double>(result.cameras_used.size()));
     status_.gauge("detections").set(static_cast<double>(result.detections.size()));
@@ -209,6 +212,7 @@ class FusionServer::Room {
   dds::StatusReporter reporter_;
   std::vector<TimeNs> last_arrival_;
   RecentSamples latency_ms_;
+  RecentSamples solve_ms_;
   std::string last_state_ = "running";
 
   std::mutex mutex_;

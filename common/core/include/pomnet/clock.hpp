@@ -15,6 +15,11 @@ constexpr TimeNs kNsPerMs = 1'000'000;
 constexpr TimeNs seconds_to_ns(double s) { return static_cast<TimeNs>(s * 1e9); }
 constexpr double ns_to_seconds(TimeNs ns) { return static_cast<double>(ns) * 1e-9; }
 
+// CPU time the calling thread has used (CLOCK_THREAD_CPUTIME_ID): what a
+// piece of work costs on a shared, loaded machine, where wall time would
+// count other threads' slices.
+TimeNs thread_cpu_ns();
+
 class Clock {
  public:
   virtual ~Clock() = default;

@@ -55,8 +55,9 @@ class StatusRegistry {
   // Created at 0 on first use.
   StatusCounter& counter(std::string_view name);
   StatusGauge& gauge(std::string_view name);
-  // Current value, 0 when the name was never used.
+  // Current values, 0 when the name was never used.
   std::uint64_t counter_value(std::string_view name) const;
+  double gauge_value(std::string_view name) const;
 
   // Keeps the newest kMaxErrors messages.
   void add_error(std::string message);

@@ -58,6 +58,7 @@ struct SetResult {
   std::vector<double> probability;  // P(occupied) per cell
   int iterations = 0;
   bool converged = false;
+  TimeNs solve_cpu_ns = 0;  // the solver's CPU time on this set
   std::vector<std::string> cameras_used;
   std::vector<std::string> cameras_missing;
   std::vector<std::string> tags_used;
