@@ -3,13 +3,13 @@
 // version (kernels_avx512.cpp, compiled with a target attribute and chosen at
 // run time), same signatures, both double precision throughout.
 //
-// The sweep keeps, per column x, the running sum col[x] of log a_k over the
-// rectangles covering (x, y) as the row y goes down (each rectangle's log
-// enters its columns at its first row and leaves after its last);
-// n[x] = exp(col[x]) is N on the rows since the column last changed. The column prefix P_y[x] = sum over rows < y of N(x, .)
-// is base[x] + n[x] * y, and that of N * B is basenb[x] + n[x] * CB_y[x] with
-// CB_y the column prefix of the view, so nothing is done on rows or columns
-// where no rectangle opens or closes.
+// The sweep keeps, per column x, n[x] = N(x, y), the product of a_k over the
+// rectangles covering (x, y), as the row y goes down: at a row where
+// rectangles open or close it is multiplied by the exponential of the row's
+// change of log N there. The column prefix P_y[x] = sum over rows < y of
+// N(x, .) is base[x] + n[x] * y, and that of N * B is basenb[x] + n[x] *
+// CB_y[x] with CB_y the column prefix of the view, so nothing is done on rows
+// or columns where no rectangle opens or closes.
 
 #include <algorithm>
 #include <cstddef>
@@ -41,29 +41,39 @@ class ColumnBuffer {
   std::size_t count_ = 0;
 };
 
-// Columns [x0, x1) where a row changes col by one constant; b1: the sweep's
-// bookkeeping (which of the row's breaks make that constant).
-struct Segment {
-  int x0, x1;
-  int b1;
+// How a row changes N over one run of its columns. The row's breaks (where
+// an opening or closing rectangle's columns start or end) split it into
+// segments, each with one factor: the exponential of the change of log N
+// there. The run's vector steps start at column x0 & ~7, 8 columns each;
+// lane i of step t (column (x0 & ~7) + 8 t + i) takes factor[step_base[t] +
+// byte i of step_lanes[t]], with step_base[t] a multiple of 8 and the byte at
+// most 15 (lanes outside the run repeat a neighbour's). factor is 64-byte
+// aligned and may be read 16 values from any step_base.
+struct RunChange {
+  const double* factor;
+  const int* step_base;
+  const std::uint64_t* step_lanes;
+};
+
+// Below kDeepN, products of factors lose N (or never get it back once a
+// tiny a_k's rectangle closes): where N before or after a row is below it
+// (or the product is not a number), the sweep takes the exact value instead,
+// at(ctx, x, y): N at column x on row y, after that row's events.
+inline constexpr double kDeepN = 1e-260;
+struct ExactN {
+  double (*at)(const void* ctx, int x, int y);
+  const void* ctx;
 };
 
 struct Kernels {
-  // For each of the count segments s (in column order, contiguous): delta[x] =
-  // value[s], factor[x] = fac[s] over its columns. The vector version may
-  // write up to 7 columns past the last segment's end.
-  void (*fill_segments)(const Segment* segs, int count, const double* value, const double* fac, double* delta,
-                        double* factor);
-  // One run of columns [x0, x1) at row y, where the row's rectangles change
-  // col by delta[x] (factor[x] = exp(delta[x])): for each x, col[x] +=
-  // delta[x]; m = exp(col[x]) (the vector version takes n[x] * factor[x]
-  // unless col is below -600 before or after, where it recomputes exp(col));
-  // base[x] += (n[x] - m) * y; basenb[x] += (n[x] - m) * cb[x - x0]; n[x] = m
-  // (so the prefixes at row y are kept); then p = base[x] + m * y and
-  // q = basenb[x] + m * cb[x - x0] (P_y and Q_y) are summed along x:
-  // ip[x0] = iq[x0] = 0, ip[x + 1] = ip[x] + p, same for iq.
-  void (*sweep_run)(const double* delta, const double* factor, double* col, double* n, double* base,
-                    double* basenb, const double* cb, double y, int x0, int x1, double* ip, double* iq);
+  // One run of columns [x0, x1) at row y (see RunChange): for each x, m =
+  // n[x] * the column's factor (or exact.at, see kDeepN); base[x] += (n[x] -
+  // m) * y; basenb[x] += (n[x] - m) * cb[x - x0]; n[x] = m (so the prefixes
+  // at row y are kept); then p = base[x] + m * y and q = basenb[x] + m *
+  // cb[x - x0] (P_y and Q_y) are summed along x: ip[x0] = iq[x0] = 0,
+  // ip[x + 1] = ip[x] + p, same for iq.
+  void (*sweep_run)(const RunChange& change, const ExactN& exact, double* n, double* base, double* basenb,
+                    const double* cb, int y, int x0, int x1, double* ip, double* iq);
   // For j in [0, count), k = cells[j]: ratio[k] = the cell's log ratio
   // (x0^2 - x1^2) * inv_2s2 with x1 = (D + I - 2J) / (A + I),
   // x0 = (D + l (I - 2J)) / (A + l I), I = sum_n[j], J = sum_nb[j], l = lambda[k].
@@ -73,8 +83,8 @@ struct Kernels {
   void (*log_floor)(const double* a, double* out, double* lambda, int count, double floor);
   // a[k] = s a[k] + (1 - s) / (1 + exp(t[k])); returns max |change of a[k]|.
   double (*update_absence)(double* a, const double* t, int count, double s);
-  // v[k] = exp(v[k]) for k in [0, count).
-  void (*exp_in_place)(double* v, int count);
+  // out[k] = exp(v[k]) for k in [0, count).
+  void (*exp)(const double* v, double* out, int count);
 };
 
 const Kernels& scalar_kernels();

@@ -92,22 +92,6 @@ POMNET_AVX512 inline __m512d log8(__m512d a) {
   return _mm512_fmadd_pd(e, _mm512_set1_pd(6.93147180369123816490e-01), lo);
 }
 
-POMNET_AVX512 void fill_segments_avx512(const Segment* segs, int count, const double* value, const double* fac,
-                                        double* delta, double* factor) {
-  for (int i = 0; i < count; ++i) {
-    const __m512d v = _mm512_set1_pd(value[i]);
-    const __m512d f = _mm512_set1_pd(fac[i]);
-    // Whole vectors: what spills past a segment's end is overwritten by the
-    // next one (segments come in column order), or lies past the row's last
-    // break, outside its runs (the arrays have 16 columns of padding).
-    const int x1 = segs[i].x1;
-    for (int x = segs[i].x0; x < x1; x += 8) {
-      _mm512_storeu_pd(delta + x, v);
-      _mm512_storeu_pd(factor + x, f);
-    }
-  }
-}
-
 template <bool Masked>
 POMNET_AVX512 inline __m512d load_lanes(const double* p, __mmask8 k) {
   if constexpr (Masked) return _mm512_maskz_loadu_pd(k, p);
@@ -120,22 +104,37 @@ POMNET_AVX512 inline void store_lanes(double* p, __mmask8 k, __m512d v) {
   else _mm512_storeu_pd(p, v);
 }
 
-// One step of sweep_run over the 8 columns from x: lanes in k only; cb points
-// at column x's entry of the run's view prefixes. Masked
-// is true only for a run's last, partial vector: masked stores are slow on
-// some CPUs (AMD Zen 4 among them), and the full vectors need no mask.
+// The lanes of m in `deep` (see kDeepN), exactly.
+POMNET_AVX512 __attribute__((noinline)) __m512d exact_lanes(__m512d m, __mmask8 deep, const ExactN& exact, int x,
+                                                            int y) {
+  alignas(64) double v[8];
+  _mm512_store_pd(v, m);
+  for (int i = 0; i < 8; ++i) {
+    if (deep & (1u << i)) v[i] = exact.at(exact.ctx, x + i, y);
+  }
+  return _mm512_load_pd(v);
+}
+
+// One step of sweep_run over the 8 columns from x, step t of the run: lanes
+// in k only (0 outside); cb points at column x's entry of the run's view
+// prefixes. Masked is true only for a run's first and last, partial vectors:
+// masked stores are slow on some CPUs (AMD Zen 4 among them), and the full
+// vectors need no mask.
 template <bool Masked>
-POMNET_AVX512 inline void sweep_step(const double* delta, const double* factor, double* col, double* n,
-                                     double* base, double* basenb, const double* cb, __m512d yv, __m512d low,
-                                     int x, __mmask8 k, double* ip, double* iq, __m512d& cp, __m512d& cq) {
-  const __m512d before = load_lanes<Masked>(col + x, k);
-  const __m512d v = _mm512_add_pd(before, load_lanes<Masked>(delta + x, k));
-  store_lanes<Masked>(col + x, k, v);
+POMNET_AVX512 inline void sweep_step(const RunChange& change, const ExactN& exact, int t, double* n, double* base,
+                                     double* basenb, const double* cb, int y, __m512d yv, int x, __mmask8 k,
+                                     double* ip, double* iq, __m512d& cp, __m512d& cq) {
+  // The 8 columns' factors: a permutation of the 16 segment values from the
+  // step's (aligned) base.
+  const double* f = change.factor + change.step_base[t];
+  const __m512i seg = _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(change.step_lanes + t)));
+  const __m512d factor = _mm512_permutex2var_pd(_mm512_load_pd(f), seg, _mm512_load_pd(f + 8));
   const __m512d old_n = load_lanes<Masked>(n + x, k);
-  __m512d m = _mm512_mul_pd(old_n, load_lanes<Masked>(factor + x, k));
-  // Near underflow the product loses N (or never gets it back): exp(col).
-  const __mmask8 deep = _mm512_mask_cmp_pd_mask(k, _mm512_min_pd(before, v), low, _CMP_LT_OQ);
-  if (deep) m = _mm512_mask_mov_pd(m, deep, exp8(v));
+  __m512d m = _mm512_mul_pd(old_n, factor);
+  // (_mm512_min_pd returns its second operand where either is NaN.)
+  const __mmask8 deep =
+      _mm512_mask_cmp_pd_mask(k, _mm512_min_pd(old_n, m), _mm512_set1_pd(kDeepN), _CMP_NGE_UQ);
+  if (deep) m = exact_lanes(m, deep, exact, x, y);
   const __m512d dn = _mm512_sub_pd(old_n, m);
   const __m512d c = load_lanes<Masked>(cb, k);
   const __m512d b = _mm512_fmadd_pd(dn, yv, load_lanes<Masked>(base + x, k));
@@ -156,30 +155,29 @@ POMNET_AVX512 inline void sweep_step(const double* delta, const double* factor, 
   cq = _mm512_add_pd(cq, last_lane(local_q));
 }
 
-POMNET_AVX512 void sweep_run_avx512(const double* delta, const double* factor, double* col, double* n,
-                                    double* base, double* basenb, const double* cb, double y, int x0, int x1,
-                                    double* ip, double* iq) {
+POMNET_AVX512 void sweep_run_avx512(const RunChange& change, const ExactN& exact, double* n, double* base,
+                                    double* basenb, const double* cb, int y, int x0, int x1, double* ip,
+                                    double* iq) {
   ip[x0] = 0;
   iq[x0] = 0;
   const __m512d yv = _mm512_set1_pd(y);
-  const __m512d low = _mm512_set1_pd(-600.0);
   __m512d cp = _mm512_setzero_pd();
   __m512d cq = _mm512_setzero_pd();
   // Steps at columns x % 8 == 0, where the arrays are 64-byte aligned: a
   // masked first step from below x0 (lanes before x0 off: zero-masked loads
   // make their p and q 0 and the prefix starts right), then whole vectors.
   int x = x0 & ~7;
+  int t = 0;
   if (x < x0) {
     const auto head = static_cast<__mmask8>(lanes(x1 - x) & ~lanes(x0 - x));
-    sweep_step<true>(delta, factor, col, n, base, basenb, cb + (x - x0), yv, low, x, head, ip, iq, cp, cq);
+    sweep_step<true>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, head, ip, iq, cp, cq);
     x += 8;
   }
   for (; x + 8 <= x1; x += 8) {
-    sweep_step<false>(delta, factor, col, n, base, basenb, cb + (x - x0), yv, low, x, 0xFF, ip, iq, cp, cq);
+    sweep_step<false>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, 0xFF, ip, iq, cp, cq);
   }
   if (x < x1) {
-    sweep_step<true>(delta, factor, col, n, base, basenb, cb + (x - x0), yv, low, x, lanes(x1 - x), ip, iq, cp,
-                     cq);
+    sweep_step<true>(change, exact, t, n, base, basenb, cb + (x - x0), y, yv, x, lanes(x1 - x), ip, iq, cp, cq);
   }
 }
 
@@ -229,18 +227,18 @@ POMNET_AVX512 double update_absence_avx512(double* a, const double* t, int count
   return _mm512_reduce_max_pd(e);
 }
 
-POMNET_AVX512 void exp_in_place_avx512(double* v, int count) {
+POMNET_AVX512 void exp_avx512(const double* v, double* out, int count) {
   for (int k = 0; k < count; k += 8) {
     const __mmask8 m = lanes(count - k);
-    _mm512_mask_storeu_pd(v + k, m, exp8(_mm512_maskz_loadu_pd(m, v + k)));
+    _mm512_mask_storeu_pd(out + k, m, exp8(_mm512_maskz_loadu_pd(m, v + k)));
   }
 }
 
 }  // namespace
 
 const Kernels* simd_kernels() {
-  static const Kernels kernels{&fill_segments_avx512, &sweep_run_avx512, &log_ratios_avx512, &log_floor_avx512,
-                               &update_absence_avx512, &exp_in_place_avx512};
+  static const Kernels kernels{&sweep_run_avx512, &log_ratios_avx512, &log_floor_avx512, &update_absence_avx512,
+                               &exp_avx512};
   static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
                                 __builtin_cpu_supports("avx512vl");
   return supported ? &kernels : nullptr;

@@ -7,30 +7,27 @@
 namespace pomnet::pom::detail {
 namespace {
 
-void fill_segments_scalar(const Segment* segs, int count, const double* value, const double* fac, double* delta,
-                          double* factor) {
-  for (int i = 0; i < count; ++i) {
-    std::fill(delta + segs[i].x0, delta + segs[i].x1, value[i]);
-    std::fill(factor + segs[i].x0, factor + segs[i].x1, fac[i]);
-  }
-}
-
-void sweep_run_scalar(const double* delta, const double* /*factor*/, double* col, double* n, double* base,
-                      double* basenb, const double* cb, double y, int x0, int x1, double* ip, double* iq) {
+void sweep_run_scalar(const RunChange& change, const ExactN& exact, double* n, double* base, double* basenb,
+                      const double* cb, int y, int x0, int x1, double* ip, double* iq) {
+  const double yd = y;
   double sp = 0, sq = 0;
   ip[x0] = 0;
   iq[x0] = 0;
+  const int first = x0 & ~7;
   for (int x = x0; x < x1; ++x) {
-    col[x] += delta[x];
-    const double m = std::exp(col[x]);
+    const int t = (x - first) / 8;
+    const int lane = (x - first) % 8;
+    const int s = change.step_base[t] + static_cast<int>((change.step_lanes[t] >> (8 * lane)) & 0xFF);
+    double m = n[x] * change.factor[s];
+    if (!(n[x] >= kDeepN && m >= kDeepN)) m = exact.at(exact.ctx, x, y);
     const double dn = n[x] - m;
     const double c = cb[x - x0];
-    const double b = base[x] + dn * y;
+    const double b = base[x] + dn * yd;
     const double bnb = basenb[x] + dn * c;
     base[x] = b;
     basenb[x] = bnb;
     n[x] = m;
-    sp += b + m * y;
+    sp += b + m * yd;
     sq += bnb + m * c;
     ip[x + 1] = sp;
     iq[x + 1] = sq;
@@ -67,15 +64,15 @@ double update_absence_scalar(double* a, const double* t, int count, double s) {
   return e;
 }
 
-void exp_in_place_scalar(double* v, int count) {
-  for (int k = 0; k < count; ++k) v[k] = std::exp(v[k]);
+void exp_scalar(const double* v, double* out, int count) {
+  for (int k = 0; k < count; ++k) out[k] = std::exp(v[k]);
 }
 
 }  // namespace
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&fill_segments_scalar, &sweep_run_scalar, &log_ratios_scalar, &log_floor_scalar,
-                               &update_absence_scalar, &exp_in_place_scalar};
+  static const Kernels kernels{&sweep_run_scalar, &log_ratios_scalar, &log_floor_scalar, &update_absence_scalar,
+                               &exp_scalar};
   return kernels;
 }
 

@@ -213,8 +213,10 @@ class NaiveSolver final : public Solver {
 //   1. the column prefixes P_y (of N) and Q_y (of N * B) are formed and summed
 //      along x, so each rectangle reads its I and J in O(1): a closing one
 //      adds P_y and Q_y over its columns, an opening one subtracts them;
-//   2. the rectangles' logs enter (opening) or leave (closing) the difference
-//      array, and col, n and the prefix bases are brought up to date.
+//   2. the rectangles' a_k enter (opening) or leave (closing) N: each segment
+//      of the row between two rectangle edges multiplies n by one factor,
+//      the exponential of its change of log N (one exp per segment, not per
+//      column), and the prefix bases are brought up to date.
 // After the last row, S and sum N * B are the column prefixes at y = H.
 // Cost per camera-iteration: O(sum over event rows of the union width +
 // rectangles + W), no per-pixel work and nothing allocated.
@@ -273,7 +275,7 @@ class FastSolver final : public Solver {
         for (int x = 0; x < w; ++x) {
           const int before = depth;
           depth += cover[static_cast<std::size_t>(x)];
-          if (before == 0 && depth > 0) cam.runs.push_back(Run{x, w, 0});
+          if (before == 0 && depth > 0) cam.runs.push_back(Run{x, w, 0, 0});
           if (before > 0 && depth == 0) cam.runs.back().x1 = x;
         }
         row.run1 = static_cast<int>(cam.runs.size());
@@ -301,18 +303,53 @@ class FastSolver final : public Solver {
           cb_size += ((run.x0 - cb_size) % 8 + 8) % 8;  // cb[x - x0] aligned as the columns are
           run.cb = cb_size;
           cb_size += run.x1 - run.x0;
+          // Each vector step's segments (a run lies inside its row's
+          // segments, and 8 columns span at most 8 of them).
+          run.step0 = static_cast<int>(cam.step_base.size());
+          auto sg = static_cast<std::size_t>(row.seg0);
+          for (int xa = run.x0 & ~7; xa < run.x1; xa += 8) {
+            std::array<int, 8> lane_seg{};
+            for (int lane = 0; lane < 8; ++lane) {
+              const int x = std::clamp(xa + lane, run.x0, run.x1 - 1);
+              while (cam.segs[sg].x1 <= x) ++sg;
+              lane_seg[static_cast<std::size_t>(lane)] = static_cast<int>(sg);
+            }
+            const int step_base = lane_seg[0] & ~7;
+            std::uint64_t lanes = 0;
+            for (int lane = 0; lane < 8; ++lane) {
+              lanes |= static_cast<std::uint64_t>(lane_seg[static_cast<std::size_t>(lane)] - step_base) << (8 * lane);
+            }
+            cam.step_base.push_back(step_base);
+            cam.step_lanes.push_back(lanes);
+          }
         }
         cam.rows.push_back(row);
       }
       cam.cb.assign(static_cast<std::size_t>(cb_size) + 16, 0.0);
       cam.cb_last.assign(cols, 0.0);
       cam.colsum.assign(cols, 0.0);
-      for (auto* v : {&cam.delta, &cam.factor, &cam.col, &cam.n, &cam.base, &cam.basenb}) v->assign(cols, 0.0);
+      for (auto* v : {&cam.n, &cam.base, &cam.basenb}) v->assign(cols, 0.0);
       // The prefixes are written at x + 1.
       cam.ip.assign(cols, 0.0, 1);
       cam.iq.assign(cols, 0.0, 1);
-      cam.seg_delta.assign(cam.segs.size() + 8, 0.0);
-      cam.seg_factor.assign(cam.segs.size() + 8, 0.0);
+      cam.seg_delta.assign(cam.segs.size(), 0.0);
+      cam.seg_factor.assign(cam.segs.size() + 16, 0.0);  // a step reads 16 from its base
+      // For the exact N where products of factors underflow: the
+      // rectangles covering each column.
+      cam.column_start.assign(static_cast<std::size_t>(w) + 1, 0);
+      for (int k : cam.cells) {
+        const PomRect& r = rects[static_cast<std::size_t>(k)];
+        for (int x = r.xmin; x <= r.xmax; ++x) ++cam.column_start[static_cast<std::size_t>(x) + 1];
+      }
+      for (int x = 0; x < w; ++x) cam.column_start[static_cast<std::size_t>(x) + 1] += cam.column_start[static_cast<std::size_t>(x)];
+      cam.column_rects.resize(static_cast<std::size_t>(cam.column_start.back()));
+      std::vector<int> fill(cam.column_start.begin(), cam.column_start.end() - 1);
+      for (int k : cam.cells) {
+        const PomRect& r = rects[static_cast<std::size_t>(k)];
+        for (int x = r.xmin; x <= r.xmax; ++x) {
+          cam.column_rects[static_cast<std::size_t>(fill[static_cast<std::size_t>(x)]++)] = ColumnRect{r.ymin, r.ymax, k};
+        }
+      }
       cam.sum_n.assign(cam.cells.size(), 0.0);
       cam.sum_nb.assign(cam.cells.size(), 0.0);
     }
@@ -328,15 +365,23 @@ class FastSolver final : public Solver {
   struct Run {
     int x0, x1;  // columns [x0, x1)
     int cb;      // offset of its view prefixes in Camera::cb
+    int step0;   // its first vector step in Camera::step_base, step_lanes
   };
   struct Break {
     int x;        // column where ...
     int k;        // ... cell k's log a ...
     double sign;  // ... is added (+1) or taken out (-1) from there on
   };
-  // Columns [x0, x1) where col changes by one constant, made by the breaks
-  // from the row's first up to b1.
-  using Seg = detail::Segment;
+  // Columns [x0, x1) where log N changes by one constant, made by the
+  // breaks from the row's first up to b1.
+  struct Seg {
+    int x0, x1;
+    int b1;
+  };
+  struct ColumnRect {
+    int ymin, ymax;  // rows, inclusive
+    int k;           // cell
+  };
   struct Row {
     int y = 0;
     int ev0 = 0, ev1 = 0;    // events: closing ones in [ev0, ev_open), opening ones after
@@ -351,12 +396,17 @@ class FastSolver final : public Solver {
     std::vector<Row> rows;      // rows with events, in order
     std::vector<Break> breaks;  // by row, sorted by column
     std::vector<Seg> segs;      // by row
-    std::vector<double> seg_delta, seg_factor;  // per iteration: change of col, exp of it
+    std::vector<int> step_base;               // per vector step of the runs: see detail::RunChange
+    std::vector<std::uint64_t> step_lanes;
+    std::vector<double> seg_delta;            // per iteration: change of log N ...
+    detail::ColumnBuffer seg_factor;          // ... and its exponential
+    std::vector<int> column_start;            // column x's rectangles: column_rects[column_start[x] ...
+    std::vector<ColumnRect> column_rects;     // ... column_start[x + 1])
     detail::ColumnBuffer cb;    // per frame: column prefixes of the view over each run
     std::vector<double> cb_last;  // per frame: column sums of the whole view (CB_H)
     std::vector<double> colsum;   // scratch
     double ones = 0;              // per frame: sum of the view
-    detail::ColumnBuffer delta, factor, col, n, base, basenb, ip, iq;  // sweep state, per column
+    detail::ColumnBuffer n, base, basenb, ip, iq;  // sweep state, per column
     std::vector<double> sum_n, sum_nb;                    // I and J per visible cell
   };
 
@@ -407,15 +457,11 @@ class FastSolver final : public Solver {
     const detail::Kernels& kern = *kernels_;
     const int w = geometry_.view_width;
     const int h = geometry_.view_height;
-    double* delta = cam.delta.data();
-    double* factor = cam.factor.data();
-    double* col = cam.col.data();
     double* n = cam.n.data();
     double* base = cam.base.data();
     double* basenb = cam.basenb.data();
     double* ip = cam.ip.data();
     double* iq = cam.iq.data();
-    cam.col.fill(0.0);
     cam.n.fill(1.0);
     cam.base.fill(0.0);
     cam.basenb.fill(0.0);
@@ -425,7 +471,7 @@ class FastSolver final : public Solver {
     double* sum_n = cam.sum_n.data();
     double* sum_nb = cam.sum_nb.data();
     const double* log_a = log_a_.data();
-    // Each segment's change of col this iteration (static geometry, this
+    // Each segment's change of log N this iteration (static geometry, this
     // iteration's logs), and its exponential, all at once.
     {
       const Break* breaks = cam.breaks.data();
@@ -439,22 +485,18 @@ class FastSolver final : public Solver {
           sd[i] = v;
         }
       }
-      std::copy(cam.seg_delta.begin(), cam.seg_delta.end(), cam.seg_factor.begin());
-      kern.exp_in_place(cam.seg_factor.data(), static_cast<int>(cam.segs.size()));
+      kern.exp(sd, cam.seg_factor.data(), static_cast<int>(cam.segs.size()));
     }
-    const Seg* segs = cam.segs.data();
-    const double* seg_delta = cam.seg_delta.data();
-    const double* seg_factor = cam.seg_factor.data();
+    const ExactContext exact_context{&cam, log_a};
+    const detail::ExactN exact{&exact_n, &exact_context};
     for (const Row& row : cam.rows) {
-      // The row's rectangles enter (opening) or leave (closing) col: the
-      // change per column, and its exponential, from the segments ...
-      kern.fill_segments(segs + row.seg0, row.seg1 - row.seg0, seg_delta + row.seg0, seg_factor + row.seg0, delta,
-                         factor);
-      // ... the columns follow, and P_y, Q_y are summed along each run ...
-      const double y = row.y;
+      // The row's rectangles enter (opening) or leave (closing) N, the
+      // columns follow, and P_y, Q_y are summed along each run ...
       for (int i = row.run0; i < row.run1; ++i) {
         const Run& run = runs[i];
-        kern.sweep_run(delta, factor, col, n, base, basenb, cb + run.cb, y, run.x0, run.x1, ip, iq);
+        const detail::RunChange change{cam.seg_factor.data(), cam.step_base.data() + run.step0,
+                                       cam.step_lanes.data() + run.step0};
+        kern.sweep_run(change, exact, n, base, basenb, cb + run.cb, row.y, run.x0, run.x1, ip, iq);
       }
       // ... and each rectangle reads its sums in O(1): a closing one adds
       // P_{ymax+1} - 0 over its columns, an opening one starts at -P_{ymin}.
@@ -483,6 +525,23 @@ class FastSolver final : public Solver {
     (void)absence;  // lambda_ holds what step 3 needs of it
     kern.log_ratios(cam.cells.data(), static_cast<int>(cam.cells.size()), sum_n, sum_nb, lambda_.data(), area, diff,
                     inv_2s2, ratio.data());
+  }
+
+  // N at column x on row y, exactly: exp of the sum of the logs of the
+  // rectangles covering it (the sweep's fallback, see detail::kDeepN).
+  struct ExactContext {
+    const Camera* cam;
+    const double* log_a;
+  };
+  static double exact_n(const void* ctx, int x, int y) {
+    const auto& c = *static_cast<const ExactContext*>(ctx);
+    const auto x_index = static_cast<std::size_t>(x);
+    double sum = 0;
+    for (int i = c.cam->column_start[x_index]; i < c.cam->column_start[x_index + 1]; ++i) {
+      const ColumnRect& r = c.cam->column_rects[static_cast<std::size_t>(i)];
+      if (r.ymin <= y && y <= r.ymax) sum += c.log_a[r.k];
+    }
+    return std::exp(sum);
   }
 
   const detail::Kernels* kernels_ = nullptr;
