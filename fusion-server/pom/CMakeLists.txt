@@ -7,3 +7,6 @@ pomnet_library(NAME pom
   PUBLIC_DEPS pomnet::core
   PRIVATE_DEPS Threads::Threads)
 target_link_libraries(pomnet_pom PUBLIC Threads::Threads)
+# The solver's hot loops gain ~3 % at -O3 over the build type's -O2
+# (bench_pom, 320x240, alternating runs).
+set_source_files_properties(src/solver.cpp src/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -121,7 +121,7 @@ POMNET_AVX512 __attribute__((noinline)) __m512d exact_lanes(__m512d m, __mmask8 
 // masked stores are slow on some CPUs (AMD Zen 4 among them), and the full
 // vectors need no mask.
 template <bool Masked>
-POMNET_AVX512 inline void sweep_step(const RunChange& change, const ExactN& exact, int t, double* n, double* base,
+POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int t, double* n, double* base,
                                      double* basenb, const double* cb, int y, __m512d yv, int x, __mmask8 k,
                                      double* ip, double* iq, __m512d& cp, __m512d& cq) {
   // The 8 columns' factors: a permutation of the 16 segment values from the
@@ -155,9 +155,12 @@ POMNET_AVX512 inline void sweep_step(const RunChange& change, const ExactN& exac
   cq = _mm512_add_pd(cq, last_lane(local_q));
 }
 
-POMNET_AVX512 void sweep_run_avx512(const RunChange& change, const ExactN& exact, double* n, double* base,
+POMNET_AVX512 void sweep_run_avx512(const RunChange& change_in, const ExactN& exact, double* n, double* base,
                                     double* basenb, const double* cb, int y, int x0, int x1, double* ip,
                                     double* iq) {
+  // (By value: the stores below could alias the caller's struct, which would
+  // then be read again at every step.)
+  const RunChange change = change_in;
   ip[x0] = 0;
   iq[x0] = 0;
   const __m512d yv = _mm512_set1_pd(y);
