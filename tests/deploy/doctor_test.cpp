@@ -108,6 +108,7 @@ TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
   EXPECT_NE(out.find("dropped_test_reason=3"), std::string::npos) << out;
   EXPECT_NE(out.find("edge-camera/" + room.id() + "/a"), std::string::npos) << out;
   EXPECT_NE(out.find("fusion-server"), std::string::npos) << out;
+  EXPECT_NE(out.find("      solver: "), std::string::npos) << out;  // the room's cost per set
   // The server's detections writer with its (default) ownership strength.
   EXPECT_NE(out.find("detections writers (ownership, strongest live one is used): fusion-server strength 100\n"),
             std::string::npos)

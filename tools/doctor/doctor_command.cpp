@@ -275,6 +275,16 @@ void print_node(const NodeSeen& n, std::int64_t now_ns, double stale_s) {
     if (c.value() > 0 && is_problem_counter(c.name()))
       problems += "  " + c.name() + "=" + std::to_string(c.value());
   if (!problems.empty()) std::printf("      counters:%s\n", problems.c_str());
+  // A fusion server's rooms: what a set costs, the figure to size a server by.
+  auto gauge = [&](std::string_view name) -> std::optional<double> {
+    for (const auto& g : s.gauges())
+      if (g.name() == name) return g.value();
+    return std::nullopt;
+  };
+  if (const auto p50 = gauge("solve_cpu_ms_p50")) {
+    std::printf("      solver: %.1f ms p50, %.1f ms p99 CPU per set, %.0f iterations\n", *p50,
+                gauge("solve_cpu_ms_p99").value_or(0), gauge("iterations").value_or(0));
+  }
   if (!s.errors().empty()) std::printf("      last error: %s\n", s.errors().back().c_str());
 }
 
