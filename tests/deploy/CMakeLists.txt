@@ -23,11 +23,11 @@ add_dependencies(test_deploy_cyclone pomnet-fusion-server)
 # Stands in for a room's edge processes (silhouettes of every camera, tag 7).
 add_executable(deploy_room_publisher room_publisher.cpp)
 target_link_libraries(deploy_room_publisher PRIVATE pomnet::dds pomnet::idl pomnet::config pomnet::geometry
-  pomnet::rle pomnet::edge_uwb_parse pomnet_warnings)
+  pomnet::rle pomnet::edge_uwb_parse pomnet_record_common pomnet_warnings)
 
 # The Detections sink of the multi-host test (one line per sample, arrival time).
 add_executable(deploy_detections_sink detections_sink.cpp)
-target_link_libraries(deploy_detections_sink PRIVATE pomnet::dds pomnet::idl pomnet_warnings)
+target_link_libraries(deploy_detections_sink PRIVATE pomnet::dds pomnet::idl pomnet_record_common pomnet_warnings)
 
 # Network namespaces as hosts (needs root; skips otherwise).
 pomnet_test(NAME test_deploy_netns SOURCES netns_test.cpp DEPS pomnet::core)

@@ -15,6 +15,7 @@
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/dds/shutdown.hpp"
+#include "pomnet/record/option_parser.hpp"
 
 namespace pomnet {
 namespace {
@@ -25,17 +26,12 @@ int run(int argc, char** argv) {
   dds::ParticipantOptions dds_options;
   dds_options.name = "deploy-detections-sink";
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string_view a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(std::string(a) + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--room") room = value();
-      else if (a == "--seconds") seconds = std::stod(value());
-      else if (const int n = dds::parse_participant_option(argc, argv, i, dds_options); n > 0) i += n - 1;
-      else throw std::invalid_argument("unknown option " + std::string(a));
-    }
+    record::OptionParser parser("deploy_detections_sink", "--room ID [options]",
+                                "Prints one line per Detections sample of a room as it arrives.");
+    parser.text("--room", "ID", "the room", room)
+        .number("--seconds", "S", "how long to listen (default 10)", seconds)
+        .participant(dds_options);
+    if (!parser.parse(argc, argv)) return 0;
     if (room.empty()) throw std::invalid_argument("--room is required");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "deploy_detections_sink: %s\n", e.what());

@@ -12,12 +12,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <set>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -35,6 +34,7 @@
 #include "pomnet/dds/status_reporter.hpp"
 #include "pomnet/edge_uwb/parse.hpp"
 #include "pomnet/geometry.hpp"
+#include "pomnet/record/option_parser.hpp"
 #include "pomnet/rle.hpp"
 #include "../support/ideal_mask.hpp"
 
@@ -44,29 +44,23 @@ namespace {
 int run(int argc, char** argv) {
   std::string room_file;
   double seconds = 5, x = 1.6, y = 2.4;
-  std::set<std::string> only_cameras;
+  std::vector<std::string> cameras;
   std::string uwb_mode = "dds", node;
   dds::ParticipantOptions dds_options;
   dds_options.name = "deploy-room-publisher";
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string_view a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(std::string(a) + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--room") room_file = value();
-      else if (a == "--seconds") seconds = std::stod(value());
-      else if (a == "--x") x = std::stod(value());
-      else if (a == "--y") y = std::stod(value());
-      else if (a == "--uwb") uwb_mode = value();
-      else if (a == "--node") node = value();
-      else if (a == "--cameras") {
-        std::stringstream s(value());
-        for (std::string c; std::getline(s, c, ',');) only_cameras.insert(c);
-      } else if (const int n = dds::parse_participant_option(argc, argv, i, dds_options); n > 0) i += n - 1;
-      else throw std::invalid_argument("unknown option " + std::string(a));
-    }
+    record::OptionParser parser("deploy_room_publisher", "--room FILE [options]",
+                                "Stands in for a room's edge processes in the deployment tests.");
+    parser.text("--room", "FILE", "the room description", room_file)
+        .number("--seconds", "S", "how long to publish (default 5)", seconds)
+        .number("--x", "X", "the person's position in the room, metres (default 1.6)", x,
+                record::OptionParser::kNonNegative)
+        .number("--y", "Y", "(default 2.4)", y, record::OptionParser::kNonNegative)
+        .list("--cameras", "A,B", "only these cameras (one camera box); none: UWB only", cameras)
+        .text("--uwb", "dds|none|udp://ADDR:PORT", "where the UWB readings go (default dds)", uwb_mode)
+        .text("--node", "NAME", "the heartbeat's node name", node)
+        .participant(dds_options);
+    if (!parser.parse(argc, argv)) return 0;
     if (room_file.empty()) throw std::invalid_argument("--room is required");
     if (uwb_mode != "dds" && uwb_mode != "none" && uwb_mode.rfind("udp://", 0) != 0)
       throw std::invalid_argument("--uwb takes dds, none or udp://ADDR:PORT, not '" + uwb_mode + "'");
@@ -87,7 +81,8 @@ int run(int argc, char** argv) {
   };
   std::vector<Cam> cams;
   for (int c = 0; c < room.cameras_size(); ++c) {
-    if (only_cameras.count("none") || (!only_cameras.empty() && !only_cameras.count(room.cameras(c).id())))
+    auto listed = [&](const std::string& id) { return std::find(cameras.begin(), cameras.end(), id) != cameras.end(); };
+    if (listed("none") || (!cameras.empty() && !listed(room.cameras(c).id())))
       continue;
     const int w = static_cast<int>(room.cameras(c).view_width());
     const int h = static_cast<int>(room.cameras(c).view_height());
