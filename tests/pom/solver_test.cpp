@@ -377,6 +377,12 @@ TEST(Solver, RejectsBadInput) {
   const Status st = solver->solve(Frame{views, {}, {}}, s);
   EXPECT_EQ(st.message, "pom solver: view of camera 0 has value 3.000000 at pixel (7, 5); view values are in [0, 1]");
   v[5 * room.w + 7] = 0;
+  // Grey-level views: a NaN (or anything outside [0, 1]) is named with its pixel.
+  std::vector<float> grey(v.size(), 0.5f);
+  grey[2 * room.w + 4] = std::nanf("");
+  const View grey_views[] = {View::from_values(grey.data())};
+  EXPECT_EQ(solver->solve(Frame{grey_views, {}, {}}, s).message,
+            "pom solver: view of camera 0 has value nan at pixel (4, 2); view values are in [0, 1]");
   const std::vector<double> nan_term(25, std::nan(""));
   EXPECT_FALSE(solver->solve(Frame{views, {}, nan_term}, s).ok());
   const std::vector<double> short_priors(3, 0.1);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
 #include <mutex>
 #include <thread>
 
@@ -654,14 +655,29 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
   for (int c = 0; c < nc; ++c) {
     const View& v = frame.views[static_cast<std::size_t>(c)];
     if (!v.present()) continue;
-    for (std::size_t i = 0; i < wh; ++i) {
-      const float x = v.mask ? static_cast<float>(v.mask[i]) : v.values[i];
-      if (!(x >= 0.0f && x <= 1.0f)) {
-        return Status::error("pom solver: view of camera " + std::to_string(c) + " has value " +
-                             std::to_string(x) + " at pixel (" + std::to_string(i % w) + ", " +
-                             std::to_string(i / w) + "); view values are in [0, 1]");
+    // Converted and checked in one branch-free pass (it vectorises); the
+    // first bad pixel is looked for only when there is one.
+    bool in_range = true;
+    if (v.mask) {
+      std::uint8_t high = 0;
+      for (std::size_t i = 0; i < wh; ++i) {
+        high = std::max(high, v.mask[i]);
+        values_[i] = static_cast<float>(v.mask[i]);
       }
-      values_[i] = x;
+      in_range = high <= 1;
+    } else {
+      for (std::size_t i = 0; i < wh; ++i) {
+        const float x = v.values[i];
+        in_range &= x >= 0.0f && x <= 1.0f;
+        values_[i] = x;
+      }
+    }
+    if (!in_range) {
+      std::size_t i = 0;
+      while (values_[i] >= 0.0f && values_[i] <= 1.0f) ++i;
+      return Status::error("pom solver: view of camera " + std::to_string(c) + " has value " +
+                           std::to_string(values_[i]) + " at pixel (" + std::to_string(i % w) + ", " +
+                           std::to_string(i / w) + "); view values are in [0, 1]");
     }
     present_.push_back(c);
     begin_frame(c, values_.data());
