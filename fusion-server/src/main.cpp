@@ -92,6 +92,14 @@ struct Args {
   std::string sim_dir, masks, frame_times, uwb, estimates, mcap;
 };
 
+// value as a whole number in [low, high], or nothing.
+std::optional<long> whole_number(const std::string& value, long low, long high) {
+  char* end = nullptr;
+  const long n = std::strtol(value.c_str(), &end, 10);
+  if (end == value.c_str() || *end != '\0' || n < low || n > high) return std::nullopt;
+  return n;
+}
+
 // Returns 0 to go on, otherwise the exit code.
 std::optional<int> parse(int argc, char** argv, Args& a) {
   for (int i = 1; i < argc; ++i) {
@@ -122,21 +130,18 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       if (!kind) return usage_error(kind.error());
       a.server.fusion.solver.kind = *kind;
     } else if (arg == "--threads") {
-      const int n = std::atoi(value.c_str());
-      if (n < 1) return usage_error("--threads needs a positive number");
-      a.server.fusion.solver.threads = n;
+      const auto n = whole_number(value, 1, 256);
+      if (!n) return usage_error("--threads needs a whole number from 1 to 256, not '" + value + "'");
+      a.server.fusion.solver.threads = static_cast<int>(*n);
+
     } else if (arg == "--ownership-strength") {
-      char* end = nullptr;
-      const long n = std::strtol(value.c_str(), &end, 10);
-      if (end == value.c_str() || *end != '\0' || n < 0 || n > 2147483647)
-        return usage_error("--ownership-strength needs a whole number >= 0, not '" + value + "'");
-      a.server.ownership_strength = static_cast<std::uint32_t>(n);
+      const auto n = whole_number(value, 0, 2147483647);
+      if (!n) return usage_error("--ownership-strength needs a whole number >= 0, not '" + value + "'");
+      a.server.ownership_strength = static_cast<std::uint32_t>(*n);
     } else if (arg == "--keep-sets") {
-      char* end = nullptr;
-      const long n = std::strtol(value.c_str(), &end, 10);
-      if (end == value.c_str() || *end != '\0' || n < 1 || n > 1000)
-        return usage_error("--keep-sets needs a whole number from 1 to 1000, not '" + value + "'");
-      a.server.keep_sets = static_cast<std::size_t>(n);
+      const auto n = whole_number(value, 1, 1000);
+      if (!n) return usage_error("--keep-sets needs a whole number from 1 to 1000, not '" + value + "'");
+      a.server.keep_sets = static_cast<std::size_t>(*n);
     } else if (arg == "--node-name") {
       a.server.node_prefix = value;
     } else if (arg == "--duration") {

@@ -182,14 +182,20 @@ TEST(FusionServerArguments, UnknownOptionIsAUsageError) {
   EXPECT_NE(p.log().find("--frobnicate"), std::string::npos) << p.log();
 }
 
-TEST(FusionServerArguments, KeepSetsOutsideItsRangeIsAUsageError) {
-  for (const char* value : {"0", "many", "1001"}) {
-    const auto log = (std::filesystem::temp_directory_path() / "fusion-server-bad-keep-sets.log").string();
-    ChildProcess p({POMNET_FUSION_SERVER, "--room", kRoomFile, "--keep-sets", value}, log);
-    const auto code = p.wait_for_exit(10s);
-    ASSERT_TRUE(code.has_value());
-    EXPECT_EQ(*code, 2) << value;
-    EXPECT_NE(p.log().find("--keep-sets"), std::string::npos) << p.log();
+TEST(FusionServerArguments, WholeNumbersOutsideTheirRangeAreUsageErrorsNamingTheOption) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"--keep-sets", {"0", "many", "1001"}},
+      {"--threads", {"0", "2x", "257"}},
+      {"--ownership-strength", {"-1", "strong"}}};
+  for (const auto& [option, values] : cases) {
+    for (const auto& value : values) {
+      const auto log = (std::filesystem::temp_directory_path() / "fusion-server-bad-number.log").string();
+      ChildProcess p({POMNET_FUSION_SERVER, "--room", kRoomFile, option, value}, log);
+      const auto code = p.wait_for_exit(10s);
+      ASSERT_TRUE(code.has_value());
+      EXPECT_EQ(*code, 2) << option << " " << value;
+      EXPECT_NE(p.log().find(option + " needs a whole number"), std::string::npos) << p.log();
+    }
   }
 }
 
