@@ -1,6 +1,7 @@
 #include "pomnet/pom/solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
