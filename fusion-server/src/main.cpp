@@ -133,7 +133,6 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       const auto n = whole_number(value, 1, 256);
       if (!n) return usage_error("--threads needs a whole number from 1 to 256, not '" + value + "'");
       a.server.fusion.solver.threads = static_cast<int>(*n);
-
     } else if (arg == "--ownership-strength") {
       const auto n = whole_number(value, 0, 2147483647);
       if (!n) return usage_error("--ownership-strength needs a whole number >= 0, not '" + value + "'");

@@ -220,10 +220,10 @@ SetResult RoomFusion::solve(align::FrameSet<Mask>& set) {
   const TimeNs cpu_before = thread_cpu_ns();
   const Status solved = solver_->solve(frame, solution_);
   out.solve_cpu_ns = thread_cpu_ns() - cpu_before;
-  if (const Status& s = solved; !s) {
+  if (!solved) {
     status_.counter("solve_errors").inc();
     status_.add_error("room '" + room_.id() + "' set " + std::to_string(out.set_number) + ": " +
-                      s.message);
+                      solved.message);
     out.probability.assign(centres_.size(), 0.0);
     return out;
   }
