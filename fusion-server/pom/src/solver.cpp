@@ -281,7 +281,7 @@ class FastSolver final : public Solver {
           if (before > 0 && depth == 0) cam.runs.back().x1 = x;
         }
         row.run1 = static_cast<int>(cam.runs.size());
-        // Where the row changes col: each event's log enters at one end of its
+        // Where the row changes log N: each event's log enters at one end of its
         // columns and leaves at the other; between two consecutive distinct
         // break columns the change is one constant (a segment).
         const auto b0 = cam.breaks.size();
