@@ -66,14 +66,17 @@ struct ExactN {
 };
 
 struct Kernels {
-  // One run of columns [x0, x1) at row y (see RunChange): for each x, m =
-  // n[x] * the column's factor (or exact.at, see kDeepN); base[x] += (n[x] -
-  // m) * y; basenb[x] += (n[x] - m) * cb[x - x0]; n[x] = m (so the prefixes
-  // at row y are kept); then p = base[x] + m * y and q = basenb[x] + m *
-  // cb[x - x0] (P_y and Q_y) are summed along x: ip[x0] = iq[x0] = 0,
-  // ip[x + 1] = ip[x] + p, same for iq.
+  // One run of columns [x0, x1) at row y (see RunChange): for each x, p =
+  // base[x] + n[x] * y and q = basenb[x] + n[x] * cb[x - x0] are P_y and Q_y;
+  // m = n[x] * the column's factor (or exact.at, see kDeepN); n[x] = m,
+  // base[x] = p - m * y, basenb[x] = q - m * cb[x - x0] (so the prefixes at
+  // row y are kept); and p, q are summed along x from carry: ip[x0] =
+  // carry[0], ip[x + 1] = ip[x] + p, same for iq with carry[1]; on return
+  // carry holds ip[x1], iq[x1]. A row's runs, in order, pass the carry on
+  // (its first starts from 0): the vector kernel may write ip and iq between
+  // runs, with the carry, and keeps what the row's earlier runs wrote.
   void (*sweep_run)(const RunChange& change, const ExactN& exact, double* n, double* base, double* basenb,
-                    const double* cb, int y, int x0, int x1, double* ip, double* iq);
+                    const double* cb, int y, int x0, int x1, double* ip, double* iq, double* carry);
   // For j in [0, count), k = cells[j]: ratio[k] = the cell's log ratio
   // (x0^2 - x1^2) * inv_2s2 with x1 = (D + I - 2J) / (A + I),
   // x0 = (D + l (I - 2J)) / (A + l I), I = sum_n[j], J = sum_nb[j], l = lambda[k].

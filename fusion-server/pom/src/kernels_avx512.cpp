@@ -92,18 +92,6 @@ POMNET_AVX512 inline __m512d log8(__m512d a) {
   return _mm512_fmadd_pd(e, _mm512_set1_pd(6.93147180369123816490e-01), lo);
 }
 
-template <bool Masked>
-POMNET_AVX512 inline __m512d load_lanes(const double* p, __mmask8 k) {
-  if constexpr (Masked) return _mm512_maskz_loadu_pd(k, p);
-  return _mm512_loadu_pd(p);
-}
-
-template <bool Masked>
-POMNET_AVX512 inline void store_lanes(double* p, __mmask8 k, __m512d v) {
-  if constexpr (Masked) _mm512_mask_storeu_pd(p, k, v);
-  else _mm512_storeu_pd(p, v);
-}
-
 // The lanes of m in `deep` (see kDeepN), exactly.
 POMNET_AVX512 __attribute__((noinline)) __m512d exact_lanes(__m512d m, __mmask8 deep, const ExactN& exact, int x,
                                                             int y) {
@@ -115,40 +103,58 @@ POMNET_AVX512 __attribute__((noinline)) __m512d exact_lanes(__m512d m, __mmask8 
   return _mm512_load_pd(v);
 }
 
-// One step of sweep_run over the 8 columns from x, step t of the run: lanes
-// in k only (0 outside); cb points at column x's entry of the run's view
-// prefixes. Masked is true only for a run's first and last, partial vectors:
-// masked stores are slow on some CPUs (AMD Zen 4 among them), and the full
-// vectors need no mask.
-template <bool Masked>
+// One step of sweep_run over the 8 columns from x (a multiple of 8), step t
+// of the run; cb points at column x's entry of the run's view prefixes.
+// Partial is true only for a run's first and last vectors, whose lanes
+// outside the run (not in k) keep their n and prefix bases and add 0 to the
+// row's prefix sums. Every load and store is a whole, aligned vector
+// (masked stores are slow on some CPUs, AMD Zen 4 among them): the columns
+// outside the run hold values the run must not change, and the arrays are
+// padded.
+template <bool Partial>
 POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int t, double* n, double* base,
                                      double* basenb, const double* cb, int y, __m512d yv, int x, __mmask8 k,
-                                     double* ip, double* iq, __m512d& cp, __m512d& cq) {
+                                     __mmask8 write, double* ip, double* iq, __m512d& cp, __m512d& cq) {
+  const __m512d old_n = _mm512_load_pd(n + x);
+  const __m512d old_b = _mm512_load_pd(base + x);
+  const __m512d old_bnb = _mm512_load_pd(basenb + x);
+  const __m512d c = _mm512_loadu_pd(cb);
+  // P_y and Q_y: the prefixes of the rows above, before this row's change.
+  __m512d p = _mm512_fmadd_pd(old_n, yv, old_b);
+  __m512d q = _mm512_fmadd_pd(old_n, c, old_bnb);
   // The 8 columns' factors: a permutation of the 16 segment values from the
   // step's (aligned) base.
   const double* f = change.factor + change.step_base[t];
   const __m512i seg = _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(change.step_lanes + t)));
   const __m512d factor = _mm512_permutex2var_pd(_mm512_load_pd(f), seg, _mm512_load_pd(f + 8));
-  const __m512d old_n = load_lanes<Masked>(n + x, k);
   __m512d m = _mm512_mul_pd(old_n, factor);
   // (_mm512_min_pd returns its second operand where either is NaN.)
   const __mmask8 deep =
       _mm512_mask_cmp_pd_mask(k, _mm512_min_pd(old_n, m), _mm512_set1_pd(kDeepN), _CMP_NGE_UQ);
   if (deep) m = exact_lanes(m, deep, exact, x, y);
-  const __m512d dn = _mm512_sub_pd(old_n, m);
-  const __m512d c = load_lanes<Masked>(cb, k);
-  const __m512d b = _mm512_fmadd_pd(dn, yv, load_lanes<Masked>(base + x, k));
-  const __m512d bnb = _mm512_fmadd_pd(dn, c, load_lanes<Masked>(basenb + x, k));
-  store_lanes<Masked>(base + x, k, b);
-  store_lanes<Masked>(basenb + x, k, bnb);
-  store_lanes<Masked>(n + x, k, m);
-  // (Lanes past the run hold garbage, but lane i of a scan only sees lanes <= i.)
-  const __m512d p = _mm512_fmadd_pd(m, yv, b);
-  const __m512d q = _mm512_fmadd_pd(m, c, bnb);
+  // The bases keep P_y and Q_y with the new n: base + m y = P_y.
+  __m512d b = _mm512_fnmadd_pd(m, yv, p);
+  __m512d bnb = _mm512_fnmadd_pd(m, c, q);
+  if constexpr (Partial) {
+    m = _mm512_mask_mov_pd(old_n, k, m);
+    b = _mm512_mask_mov_pd(old_b, k, b);
+    bnb = _mm512_mask_mov_pd(old_bnb, k, bnb);
+    p = _mm512_maskz_mov_pd(k, p);
+    q = _mm512_maskz_mov_pd(k, q);
+  }
+  _mm512_store_pd(n + x, m);
+  _mm512_store_pd(base + x, b);
+  _mm512_store_pd(basenb + x, bnb);
   const __m512d local_p = scan8(p);
   const __m512d local_q = scan8(q);
-  store_lanes<Masked>(ip + x + 1, k, _mm512_add_pd(local_p, cp));
-  store_lanes<Masked>(iq + x + 1, k, _mm512_add_pd(local_q, cq));
+  __m512d sp = _mm512_add_pd(local_p, cp);
+  __m512d sq = _mm512_add_pd(local_q, cq);
+  if constexpr (Partial) {
+    sp = _mm512_mask_mov_pd(_mm512_load_pd(ip + x + 1), write, sp);
+    sq = _mm512_mask_mov_pd(_mm512_load_pd(iq + x + 1), write, sq);
+  }
+  _mm512_store_pd(ip + x + 1, sp);
+  _mm512_store_pd(iq + x + 1, sq);
   // The running totals carry from vector to vector through one add each (the
   // same sums, bit for bit, as taking the last lane of the stored prefix).
   cp = _mm512_add_pd(cp, last_lane(local_p));
@@ -157,31 +163,37 @@ POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int 
 
 POMNET_AVX512 void sweep_run_avx512(const RunChange& change_in, const ExactN& exact, double* n, double* base,
                                     double* basenb, const double* cb, int y, int x0, int x1, double* ip,
-                                    double* iq) {
+                                    double* iq, double* carry) {
   // (By value: the stores below could alias the caller's struct, which would
   // then be read again at every step.)
   const RunChange change = change_in;
-  ip[x0] = 0;
-  iq[x0] = 0;
+  ip[x0] = carry[0];
+  iq[x0] = carry[1];
   const __m512d yv = _mm512_set1_pd(y);
-  __m512d cp = _mm512_setzero_pd();
-  __m512d cq = _mm512_setzero_pd();
+  __m512d cp = _mm512_set1_pd(carry[0]);
+  __m512d cq = _mm512_set1_pd(carry[1]);
   // Steps at columns x % 8 == 0, where the arrays are 64-byte aligned: a
-  // masked first step from below x0 (lanes before x0 off: zero-masked loads
-  // make their p and q 0 and the prefix starts right), then whole vectors.
+  // partial first step from below x0, whole vectors, a partial last one. The
+  // row's prefix sums continue from run to run (carry), so the last step may
+  // write them past x1 too: the columns up to the next run read the carry,
+  // and the next run's first step keeps what lies before its x0.
   int x = x0 & ~7;
   int t = 0;
   if (x < x0) {
     const auto head = static_cast<__mmask8>(lanes(x1 - x) & ~lanes(x0 - x));
-    sweep_step<true>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, head, ip, iq, cp, cq);
+    sweep_step<true>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, head,
+                     static_cast<__mmask8>(~lanes(x0 - x)), ip, iq, cp, cq);
     x += 8;
   }
   for (; x + 8 <= x1; x += 8) {
-    sweep_step<false>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, 0xFF, ip, iq, cp, cq);
+    sweep_step<false>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, 0xFF, 0xFF, ip, iq, cp, cq);
   }
   if (x < x1) {
-    sweep_step<true>(change, exact, t, n, base, basenb, cb + (x - x0), y, yv, x, lanes(x1 - x), ip, iq, cp, cq);
+    sweep_step<true>(change, exact, t, n, base, basenb, cb + (x - x0), y, yv, x, lanes(x1 - x), 0xFF, ip, iq,
+                     cp, cq);
   }
+  carry[0] = _mm512_cvtsd_f64(cp);
+  carry[1] = _mm512_cvtsd_f64(cq);
 }
 
 POMNET_AVX512 void log_ratios_avx512(const int* cells, int count, const double* sum_n, const double* sum_nb,

@@ -8,30 +8,31 @@ namespace pomnet::pom::detail {
 namespace {
 
 void sweep_run_scalar(const RunChange& change, const ExactN& exact, double* n, double* base, double* basenb,
-                      const double* cb, int y, int x0, int x1, double* ip, double* iq) {
+                      const double* cb, int y, int x0, int x1, double* ip, double* iq, double* carry) {
   const double yd = y;
-  double sp = 0, sq = 0;
-  ip[x0] = 0;
-  iq[x0] = 0;
+  double sp = carry[0], sq = carry[1];
+  ip[x0] = sp;
+  iq[x0] = sq;
   const int first = x0 & ~7;
   for (int x = x0; x < x1; ++x) {
     const int t = (x - first) / 8;
     const int lane = (x - first) % 8;
     const int s = change.step_base[t] + static_cast<int>((change.step_lanes[t] >> (8 * lane)) & 0xFF);
+    const double c = cb[x - x0];
+    const double p = base[x] + n[x] * yd;
+    const double q = basenb[x] + n[x] * c;
     double m = n[x] * change.factor[s];
     if (!(n[x] >= kDeepN && m >= kDeepN)) m = exact.at(exact.ctx, x, y);
-    const double dn = n[x] - m;
-    const double c = cb[x - x0];
-    const double b = base[x] + dn * yd;
-    const double bnb = basenb[x] + dn * c;
-    base[x] = b;
-    basenb[x] = bnb;
+    base[x] = p - m * yd;
+    basenb[x] = q - m * c;
     n[x] = m;
-    sp += b + m * yd;
-    sq += bnb + m * c;
+    sp += p;
+    sq += q;
     ip[x + 1] = sp;
     iq[x + 1] = sq;
   }
+  carry[0] = sp;
+  carry[1] = sq;
 }
 
 void log_ratios_scalar(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,

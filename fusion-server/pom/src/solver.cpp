@@ -493,12 +493,13 @@ class FastSolver final : public Solver {
     const detail::ExactN exact{&exact_n, &exact_context};
     for (const Row& row : cam.rows) {
       // The row's rectangles enter (opening) or leave (closing) N, the
-      // columns follow, and P_y, Q_y are summed along each run ...
+      // columns follow, and P_y, Q_y are summed along the row's runs ...
+      double carry[2] = {0, 0};
       for (int i = row.run0; i < row.run1; ++i) {
         const Run& run = runs[i];
         const detail::RunChange change{cam.seg_factor.data(), cam.step_base.data() + run.step0,
                                        cam.step_lanes.data() + run.step0};
-        kern.sweep_run(change, exact, n, base, basenb, cb + run.cb, row.y, run.x0, run.x1, ip, iq);
+        kern.sweep_run(change, exact, n, base, basenb, cb + run.cb, row.y, run.x0, run.x1, ip, iq, carry);
       }
       // ... and each rectangle reads its sums in O(1): a closing one adds
       // P_{ymax+1} - 0 over its columns, an opening one starts at -P_{ymin}.
