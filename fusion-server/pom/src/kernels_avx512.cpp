@@ -155,10 +155,10 @@ POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int 
   }
   _mm512_store_pd(ip + x + 1, sp);
   _mm512_store_pd(iq + x + 1, sq);
-  // The running totals carry from vector to vector through one add each (the
-  // same sums, bit for bit, as taking the last lane of the stored prefix).
-  cp = _mm512_add_pd(cp, last_lane(local_p));
-  cq = _mm512_add_pd(cq, last_lane(local_q));
+  // The carry is the last column's prefix (a permute on the carried chain,
+  // but no add).
+  cp = last_lane(sp);
+  cq = last_lane(sq);
 }
 
 POMNET_AVX512 void sweep_run_avx512(const RunChange& change_in, const ExactN& exact, double* n, double* base,
