@@ -86,7 +86,7 @@ struct Kernels {
   void (*log_floor)(const double* a, double* out, double* lambda, int count, double floor);
   // a[k] = s a[k] + (1 - s) / (1 + exp(t[k])); returns max |change of a[k]|.
   double (*update_absence)(double* a, const double* t, int count, double s);
-  // out[k] = exp(v[k]) for k in [0, count).
+  // out[k] = exp(v[k]) for k in [0, count); out may be v.
   void (*exp)(const double* v, double* out, int count);
 };
 

@@ -231,7 +231,8 @@ class FastSolver final : public Solver {
     const int w = geometry_.view_width;
     const int h = geometry_.view_height;
     const auto g_cells = static_cast<std::size_t>(geometry_.nb_cells);
-    log_a_.resize(g_cells);
+    const int g_cells_int = geometry_.nb_cells;
+    signed_log_a_.resize(2 * g_cells);
     lambda_.resize(g_cells);
     cams_.resize(static_cast<std::size_t>(geometry_.nb_cameras()));
     // Columns are padded so vector kernels may read a little past W + 1.
@@ -242,6 +243,9 @@ class FastSolver final : public Solver {
       Camera& cam = cams_[static_cast<std::size_t>(c)];
       const auto& rects = geometry_.rectangles[static_cast<std::size_t>(c)];
       for (auto& v : by_row) v.clear();
+      std::vector<Event> events;  // by row
+      std::vector<Break> breaks;  // by row, sorted by column
+      std::vector<Seg> segs;      // by row
       for (int k = 0; k < geometry_.nb_cells; ++k) {
         const PomRect& r = rects[static_cast<std::size_t>(k)];
         if (!r.visible()) continue;
@@ -257,15 +261,15 @@ class FastSolver final : public Solver {
         Row row;
         row.y = y;
         // Closing events first, then opening ones.
-        row.ev0 = static_cast<int>(cam.events.size());
+        row.ev0 = static_cast<int>(events.size());
         for (const Event& e : ev) {
-          if (e.sign > 0) cam.events.push_back(e);
+          if (e.sign > 0) events.push_back(e);
         }
-        row.ev_open = static_cast<int>(cam.events.size());
+        row.ev_open = static_cast<int>(events.size());
         for (const Event& e : ev) {
-          if (e.sign < 0) cam.events.push_back(e);
+          if (e.sign < 0) events.push_back(e);
         }
-        row.ev1 = static_cast<int>(cam.events.size());
+        row.ev1 = static_cast<int>(events.size());
         // The union of the event rectangles' columns, as maximal runs.
         std::fill(cover.begin(), cover.end(), 0);
         for (const Event& e : ev) {
@@ -284,22 +288,22 @@ class FastSolver final : public Solver {
         // Where the row changes log N: each event's log enters at one end of its
         // columns and leaves at the other; between two consecutive distinct
         // break columns the change is one constant (a segment).
-        const auto b0 = cam.breaks.size();
+        const auto b0 = breaks.size();
         for (int i = row.ev0; i < row.ev1; ++i) {
-          const Event& e = cam.events[static_cast<std::size_t>(i)];
+          const Event& e = events[static_cast<std::size_t>(i)];
           // Opening: +log a on [x0, x1); closing: -log a.
-          cam.breaks.push_back(Break{e.x0, e.k, e.sign > 0 ? -1.0 : 1.0});
-          cam.breaks.push_back(Break{e.x1, e.k, e.sign > 0 ? 1.0 : -1.0});
+          breaks.push_back(Break{e.x0, e.k, e.sign < 0});
+          breaks.push_back(Break{e.x1, e.k, e.sign > 0});
         }
-        std::stable_sort(cam.breaks.begin() + static_cast<std::ptrdiff_t>(b0), cam.breaks.end(),
+        std::stable_sort(breaks.begin() + static_cast<std::ptrdiff_t>(b0), breaks.end(),
                          [](const Break& a, const Break& b) { return a.x < b.x; });
-        row.seg0 = static_cast<int>(cam.segs.size());
-        for (auto b = b0; b < cam.breaks.size();) {
-          const int x = cam.breaks[b].x;
-          while (b < cam.breaks.size() && cam.breaks[b].x == x) ++b;
-          if (b < cam.breaks.size()) cam.segs.push_back(Seg{x, cam.breaks[b].x, static_cast<int>(b)});
+        row.seg0 = static_cast<int>(segs.size());
+        for (auto b = b0; b < breaks.size();) {
+          const int x = breaks[b].x;
+          while (b < breaks.size() && breaks[b].x == x) ++b;
+          if (b < breaks.size()) segs.push_back(Seg{x, breaks[b].x, static_cast<int>(b)});
         }
-        row.seg1 = static_cast<int>(cam.segs.size());
+        row.seg1 = static_cast<int>(segs.size());
         for (int i = row.run0; i < row.run1; ++i) {
           Run& run = cam.runs[static_cast<std::size_t>(i)];
           cb_size += ((run.x0 - cb_size) % 8 + 8) % 8;  // cb[x - x0] aligned as the columns are
@@ -313,7 +317,7 @@ class FastSolver final : public Solver {
             std::array<int, 8> lane_seg{};
             for (int lane = 0; lane < 8; ++lane) {
               const int x = std::clamp(xa + lane, run.x0, run.x1 - 1);
-              while (cam.segs[sg].x1 <= x) ++sg;
+              while (segs[sg].x1 <= x) ++sg;
               lane_seg[static_cast<std::size_t>(lane)] = static_cast<int>(sg);
             }
             const int step_base = lane_seg[0] & ~7;
@@ -334,8 +338,11 @@ class FastSolver final : public Solver {
       // The prefixes are written at x + 1.
       cam.ip.assign(cols, 0.0, 1);
       cam.iq.assign(cols, 0.0, 1);
-      cam.seg_delta.assign(cam.segs.size(), 0.0);
-      cam.seg_factor.assign(cam.segs.size() + 16, 0.0);  // a step reads 16 from its base
+      // What the iterations read of the events, breaks and segments.
+      for (const Event& e : events) cam.reads.push_back(SumRead{e.j, e.x0, e.x1});
+      for (const Break& b : breaks) cam.break_log.push_back(b.adds ? b.k : g_cells_int + b.k);
+      for (const Seg& sg : segs) cam.seg_end.push_back(sg.b1);
+      cam.seg_factor.assign(segs.size() + 16, 0.0);  // a step reads 16 from its base
       // For the exact N where products of factors underflow: the
       // rectangles covering each column.
       cam.column_start.assign(static_cast<std::size_t>(w) + 1, 0);
@@ -370,9 +377,9 @@ class FastSolver final : public Solver {
     int step0;   // its first vector step in Camera::step_base, step_lanes
   };
   struct Break {
-    int x;        // column where ...
-    int k;        // ... cell k's log a ...
-    double sign;  // ... is added (+1) or taken out (-1) from there on
+    int x;      // column where ...
+    int k;      // ... cell k's log a ...
+    bool adds;  // ... is added (or taken out) from there on
   };
   // Columns [x0, x1) where log N changes by one constant, made by the
   // breaks from the row's first up to b1.
@@ -384,24 +391,32 @@ class FastSolver final : public Solver {
     int ymin, ymax;  // rows, inclusive
     int k;           // cell
   };
+  // An event's reads of the row's prefix sums: its columns [x0, x1), its
+  // visible cell j.
+  struct SumRead {
+    int j;
+    int x0, x1;
+  };
   struct Row {
     int y = 0;
-    int ev0 = 0, ev1 = 0;    // events: closing ones in [ev0, ev_open), opening ones after
+    int ev0 = 0, ev1 = 0;    // events (and reads): closing ones in [ev0, ev_open), opening ones after
     int ev_open = 0;
     int run0 = 0, run1 = 0;  // runs
     int seg0 = 0, seg1 = 0;  // segments
   };
   struct Camera {
     std::vector<int> cells;     // visible cells
-    std::vector<Event> events;  // by row
-    std::vector<Run> runs;      // by row
-    std::vector<Row> rows;      // rows with events, in order
-    std::vector<Break> breaks;  // by row, sorted by column
-    std::vector<Seg> segs;      // by row
+    std::vector<SumRead> reads;  // per event, by row
+    std::vector<Run> runs;       // by row
+    std::vector<Row> rows;       // rows with events, in order
+    // Per break (by row, by column): its entry in signed_log_a_ (k for +log
+    // a_k, nb_cells + k for -log a_k); per segment: one past its last break
+    // (its change of log N is the sum of its row's breaks before that).
+    std::vector<int> break_log;
+    std::vector<int> seg_end;
     std::vector<int> step_base;               // per vector step of the runs: see detail::RunChange
     std::vector<std::uint64_t> step_lanes;
-    std::vector<double> seg_delta;            // per iteration: change of log N ...
-    detail::ColumnBuffer seg_factor;          // ... and its exponential
+    detail::ColumnBuffer seg_factor;          // per iteration: each segment's change of log N, then its exp
     std::vector<int> column_start;            // column x's rectangles: column_rects[column_start[x] ...
     std::vector<ColumnRect> column_rects;     // ... column_start[x + 1])
     detail::ColumnBuffer cb;    // per frame: column prefixes of the view over each run
@@ -442,12 +457,15 @@ class FastSolver final : public Solver {
   void begin_iteration(std::span<const double> absence) override {
     // The log each cell puts in the synthetic images (0 when left out), and
     // lambda = 1 - 1 / a of step 3.
-    kernels_->log_floor(absence.data(), log_a_.data(), lambda_.data(), static_cast<int>(absence.size()), -700.0);
+    const std::size_t g = absence.size();
+    double* log_a = signed_log_a_.data();
+    kernels_->log_floor(absence.data(), log_a, lambda_.data(), static_cast<int>(g), -700.0);
     if (params_.proba_ignored < 1) {
-      for (std::size_t k = 0; k < absence.size(); ++k) {
-        if (!(absence[k] <= params_.proba_ignored)) log_a_[k] = 0;
+      for (std::size_t k = 0; k < g; ++k) {
+        if (!(absence[k] <= params_.proba_ignored)) log_a[k] = 0;
       }
     }
+    for (std::size_t k = 0; k < g; ++k) log_a[g + k] = -log_a[k];
   }
 
   double update_absence(std::span<double> absence, std::span<const double> t) override {
@@ -467,27 +485,27 @@ class FastSolver final : public Solver {
     cam.n.fill(1.0);
     cam.base.fill(0.0);
     cam.basenb.fill(0.0);
-    const Event* events = cam.events.data();
+    const SumRead* reads = cam.reads.data();
     const Run* runs = cam.runs.data();
     const double* cb = cam.cb.data();
     double* sum_n = cam.sum_n.data();
     double* sum_nb = cam.sum_nb.data();
-    const double* log_a = log_a_.data();
+    const double* log_a = signed_log_a_.data();
     // Each segment's change of log N this iteration (static geometry, this
     // iteration's logs), and its exponential, all at once.
     {
-      const Break* breaks = cam.breaks.data();
-      double* sd = cam.seg_delta.data();
+      const int* break_log = cam.break_log.data();
+      const int* seg_end = cam.seg_end.data();
+      double* sd = cam.seg_factor.data();
       for (const Row& row : cam.rows) {
         double v = 0;
-        int b = row.seg0 < row.seg1 ? 2 * row.ev0 : 0;
+        int b = 2 * row.ev0;  // two breaks per event
         for (int i = row.seg0; i < row.seg1; ++i) {
-          const Seg& sg = cam.segs[static_cast<std::size_t>(i)];
-          for (; b < sg.b1; ++b) v += breaks[b].sign * log_a[breaks[b].k];
+          for (; b < seg_end[i]; ++b) v += log_a[break_log[b]];
           sd[i] = v;
         }
       }
-      kern.exp(sd, cam.seg_factor.data(), static_cast<int>(cam.segs.size()));
+      kern.exp(sd, sd, static_cast<int>(cam.seg_end.size()));
     }
     const ExactContext exact_context{&cam, log_a};
     const detail::ExactN exact{&exact_n, &exact_context};
@@ -504,12 +522,12 @@ class FastSolver final : public Solver {
       // ... and each rectangle reads its sums in O(1): a closing one adds
       // P_{ymax+1} - 0 over its columns, an opening one starts at -P_{ymin}.
       for (int i = row.ev0; i < row.ev_open; ++i) {
-        const Event& e = events[i];
+        const SumRead& e = reads[i];
         sum_n[e.j] += ip[e.x1] - ip[e.x0];
         sum_nb[e.j] += iq[e.x1] - iq[e.x0];
       }
       for (int i = row.ev_open; i < row.ev1; ++i) {
-        const Event& e = events[i];
+        const SumRead& e = reads[i];
         sum_n[e.j] = ip[e.x0] - ip[e.x1];
         sum_nb[e.j] = iq[e.x0] - iq[e.x1];
       }
@@ -549,7 +567,8 @@ class FastSolver final : public Solver {
 
   const detail::Kernels* kernels_ = nullptr;
   bool simd_ = false;
-  std::vector<double> log_a_;   // per iteration: log a_k, 0 for cells above proba_ignored
+  // Per iteration: log a_k (0 for cells above proba_ignored), then -log a_k.
+  std::vector<double> signed_log_a_;
   std::vector<double> lambda_;  // per iteration: 1 - 1 / a_k
   std::vector<Camera> cams_;
 };
