@@ -302,8 +302,10 @@ class FastSolver final : public Solver {
           const int x = breaks[b].x;
           while (b < breaks.size() && breaks[b].x == x) ++b;
           if (b < breaks.size()) segs.push_back(Seg{x, breaks[b].x, static_cast<int>(b)});
+          // The breaks at x end where the new segment starts (after the
+          // row's last column, nowhere: the spare slot, set below).
+          cam.break_seg.resize(b, b < breaks.size() ? static_cast<int>(segs.size()) - 1 : -1);
         }
-        row.seg1 = static_cast<int>(segs.size());
         for (int i = row.run0; i < row.run1; ++i) {
           Run& run = cam.runs[static_cast<std::size_t>(i)];
           cb_size += ((run.x0 - cb_size) % 8 + 8) % 8;  // cb[x - x0] aligned as the columns are
@@ -341,8 +343,11 @@ class FastSolver final : public Solver {
       // What the iterations read of the events, breaks and segments.
       for (const Event& e : events) cam.reads.push_back(SumRead{e.j, e.x0, e.x1});
       for (const Break& b : breaks) cam.break_log.push_back(b.adds ? b.k : g_cells_int + b.k);
-      for (const Seg& sg : segs) cam.seg_end.push_back(sg.b1);
-      cam.seg_factor.assign(segs.size() + 16, 0.0);  // a step reads 16 from its base
+      cam.segments = static_cast<int>(segs.size());
+      for (int& slot : cam.break_seg) {
+        if (slot < 0) slot = static_cast<int>(segs.size());  // the spare
+      }
+      cam.seg_factor.assign(segs.size() + 16, 0.0);  // a step reads 16 from its base (and one spare)
       // For the exact N where products of factors underflow: the
       // rectangles covering each column.
       cam.column_start.assign(static_cast<std::size_t>(w) + 1, 0);
@@ -402,7 +407,7 @@ class FastSolver final : public Solver {
     int ev0 = 0, ev1 = 0;    // events (and reads): closing ones in [ev0, ev_open), opening ones after
     int ev_open = 0;
     int run0 = 0, run1 = 0;  // runs
-    int seg0 = 0, seg1 = 0;  // segments
+    int seg0 = 0;            // its first segment
   };
   struct Camera {
     std::vector<int> cells;     // visible cells
@@ -410,10 +415,12 @@ class FastSolver final : public Solver {
     std::vector<Run> runs;       // by row
     std::vector<Row> rows;       // rows with events, in order
     // Per break (by row, by column): its entry in signed_log_a_ (k for +log
-    // a_k, nb_cells + k for -log a_k); per segment: one past its last break
-    // (its change of log N is the sum of its row's breaks before that).
+    // a_k, nb_cells + k for -log a_k), and the segment whose change of log
+    // N is its row's running sum of breaks once the break's column is
+    // passed (segments.size() for a row's last column: a spare).
     std::vector<int> break_log;
-    std::vector<int> seg_end;
+    std::vector<int> break_seg;
+    int segments = 0;
     std::vector<int> step_base;               // per vector step of the runs: see detail::RunChange
     std::vector<std::uint64_t> step_lanes;
     detail::ColumnBuffer seg_factor;          // per iteration: each segment's change of log N, then its exp
@@ -492,20 +499,23 @@ class FastSolver final : public Solver {
     double* sum_nb = cam.sum_nb.data();
     const double* log_a = signed_log_a_.data();
     // Each segment's change of log N this iteration (static geometry, this
-    // iteration's logs), and its exponential, all at once.
+    // iteration's logs), and its exponential, all at once. Every break
+    // stores its row's running sum at its segment and the last one at a
+    // column wins: no branch on where a segment's breaks end (it mispredicts
+    // at most segments; ~7 % of a 320x240 solve).
     {
       const int* break_log = cam.break_log.data();
-      const int* seg_end = cam.seg_end.data();
+      const int* break_seg = cam.break_seg.data();
       double* sd = cam.seg_factor.data();
       for (const Row& row : cam.rows) {
         double v = 0;
-        int b = 2 * row.ev0;  // two breaks per event
-        for (int i = row.seg0; i < row.seg1; ++i) {
-          for (; b < seg_end[i]; ++b) v += log_a[break_log[b]];
-          sd[i] = v;
+        const int b1 = 2 * row.ev1;  // two breaks per event
+        for (int b = 2 * row.ev0; b < b1; ++b) {
+          v += log_a[break_log[b]];
+          sd[break_seg[b]] = v;
         }
       }
-      kern.exp(sd, sd, static_cast<int>(cam.seg_end.size()));
+      kern.exp(sd, sd, cam.segments);
     }
     const ExactContext exact_context{&cam, log_a};
     const detail::ExactN exact{&exact_n, &exact_context};
