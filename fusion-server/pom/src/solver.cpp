@@ -344,6 +344,21 @@ class FastSolver final : public Solver {
       for (const Event& e : events) cam.reads.push_back(SumRead{e.j, e.x0, e.x1});
       for (const Break& b : breaks) cam.break_log.push_back(b.adds ? b.k : g_cells_int + b.k);
       cam.segments = static_cast<int>(segs.size());
+      // kChains parts of whole rows, about equal in breaks.
+      auto& parts = cam.break_parts;
+      parts.assign(kChains + 1, static_cast<int>(breaks.size()));
+      parts[0] = 0;
+      for (std::size_t part = 1; part < kChains; ++part) {
+        const auto goal = static_cast<int>(breaks.size() * part / kChains);
+        parts[part] = parts[part - 1];
+        for (const Row& row : cam.rows) {
+          if (2 * row.ev0 <= goal) parts[part] = std::max(parts[part], 2 * row.ev0);
+        }
+      }
+      cam.break_parts_common = static_cast<int>(breaks.size());
+      for (std::size_t part = 0; part < kChains; ++part) {
+        cam.break_parts_common = std::min(cam.break_parts_common, parts[part + 1] - parts[part]);
+      }
       for (int& slot : cam.break_seg) {
         if (slot < 0) slot = static_cast<int>(segs.size());  // the spare
       }
@@ -370,6 +385,7 @@ class FastSolver final : public Solver {
   }
 
  private:
+  static constexpr int kChains = 4;
   struct Event {
     int j;       // index among the camera's visible cells
     int k;       // cell
@@ -421,6 +437,8 @@ class FastSolver final : public Solver {
     std::vector<int> break_log;
     std::vector<int> break_seg;
     int segments = 0;
+    std::vector<int> break_parts;  // the breaks' kChains parts, and their ...
+    int break_parts_common = 0;    // ... shortest length
     std::vector<int> step_base;               // per vector step of the runs: see detail::RunChange
     std::vector<std::uint64_t> step_lanes;
     detail::ColumnBuffer seg_factor;          // per iteration: each segment's change of log N, then its exp
@@ -500,19 +518,30 @@ class FastSolver final : public Solver {
     const double* log_a = signed_log_a_.data();
     // Each segment's change of log N this iteration (static geometry, this
     // iteration's logs), and its exponential, all at once. Every break
-    // stores its row's running sum at its segment and the last one at a
-    // column wins: no branch on where a segment's breaks end (it mispredicts
-    // at most segments; ~7 % of a 320x240 solve).
+    // stores the running sum at its segment and the last one at a column
+    // wins: no branch on where a segment's breaks end (it mispredicts at
+    // most segments; ~7 % of a 320x240 solve). A row's breaks sum to 0 (each
+    // event's log enters and leaves), so the sum runs on across rows; it is
+    // taken in kChains parts of whole rows at once, whose adds do not wait
+    // on each other.
     {
       const int* break_log = cam.break_log.data();
       const int* break_seg = cam.break_seg.data();
       double* sd = cam.seg_factor.data();
-      for (const Row& row : cam.rows) {
-        double v = 0;
-        const int b1 = 2 * row.ev1;  // two breaks per event
-        for (int b = 2 * row.ev0; b < b1; ++b) {
-          v += log_a[break_log[b]];
-          sd[break_seg[b]] = v;
+      const auto& part = cam.break_parts;  // kChains + 1 bounds
+      const int common = cam.break_parts_common;
+      double v[kChains] = {};
+      for (int j = 0; j < common; ++j) {
+        for (int c = 0; c < kChains; ++c) {
+          const int b = part[c] + j;
+          v[c] += log_a[break_log[b]];
+          sd[break_seg[b]] = v[c];
+        }
+      }
+      for (int c = 0; c < kChains; ++c) {
+        for (int b = part[c] + common; b < part[c + 1]; ++b) {
+          v[c] += log_a[break_log[b]];
+          sd[break_seg[b]] = v[c];
         }
       }
       kern.exp(sd, sd, cam.segments);
