@@ -79,7 +79,8 @@ struct Kernels {
                     const double* cb, int y, int x0, int x1, double* ip, double* iq, double* carry);
   // For j in [0, count), k = cells[j]: ratio[k] = the cell's log ratio
   // (x0^2 - x1^2) * inv_2s2 with x1 = (D + I - 2J) / (A + I),
-  // x0 = (D + l (I - 2J)) / (A + l I), I = sum_n[j], J = sum_nb[j], l = lambda[k].
+  // x0 = (D + l (I - 2J)) / (A + l I), I = sum_n[j] - sum_n[count + j],
+  // J = sum_nb[j] - sum_nb[count + j], l = lambda[k].
   void (*log_ratios)(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,
                      double A, double D, double inv_2s2, double* ratio);
   // out[k] = max(log(a[k]), floor), lambda[k] = 1 - 1 / a[k] for k in [0, count).

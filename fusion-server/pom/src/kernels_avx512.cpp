@@ -204,8 +204,10 @@ POMNET_AVX512 void log_ratios_avx512(const int* cells, int count, const double* 
   for (int j = 0; j < count; j += 8) {
     const __mmask8 m = lanes(count - j);
     const __m256i idx = _mm256_maskz_loadu_epi32(m, cells + j);
-    const __m512d i = _mm512_maskz_loadu_pd(m, sum_n + j);
-    const __m512d t = _mm512_fnmadd_pd(_mm512_set1_pd(2.0), _mm512_maskz_loadu_pd(m, sum_nb + j), i);
+    const __m512d i = _mm512_sub_pd(_mm512_maskz_loadu_pd(m, sum_n + j), _mm512_maskz_loadu_pd(m, sum_n + count + j));
+    const __m512d jj =
+        _mm512_sub_pd(_mm512_maskz_loadu_pd(m, sum_nb + j), _mm512_maskz_loadu_pd(m, sum_nb + count + j));
+    const __m512d t = _mm512_fnmadd_pd(_mm512_set1_pd(2.0), jj, i);
     const __m512d l = _mm512_mask_i32gather_pd(_mm512_set1_pd(1.0), m, idx, lambda, 8);
     const __m512d x1 = _mm512_div_pd(_mm512_add_pd(dv, t), _mm512_add_pd(av, i));
     const __m512d x0 = _mm512_div_pd(_mm512_fmadd_pd(l, t, dv), _mm512_fmadd_pd(l, i, av));

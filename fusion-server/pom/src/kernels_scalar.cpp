@@ -39,8 +39,8 @@ void log_ratios_scalar(const int* cells, int count, const double* sum_n, const d
                        double A, double D, double inv_2s2, double* ratio) {
   for (int j = 0; j < count; ++j) {
     const int k = cells[j];
-    const double i = sum_n[j];
-    const double t = i - 2 * sum_nb[j];
+    const double i = sum_n[j] - sum_n[count + j];
+    const double t = i - 2 * (sum_nb[j] - sum_nb[count + j]);
     const double l = lambda[k];
     const double x1 = (D + t) / (A + i);
     const double x0 = (D + l * t) / (A + l * i);

@@ -260,15 +260,8 @@ class FastSolver final : public Solver {
         if (ev.empty()) continue;
         Row row;
         row.y = y;
-        // Closing events first, then opening ones.
         row.ev0 = static_cast<int>(events.size());
-        for (const Event& e : ev) {
-          if (e.sign > 0) events.push_back(e);
-        }
-        row.ev_open = static_cast<int>(events.size());
-        for (const Event& e : ev) {
-          if (e.sign < 0) events.push_back(e);
-        }
+        events.insert(events.end(), ev.begin(), ev.end());
         row.ev1 = static_cast<int>(events.size());
         // The union of the event rectangles' columns, as maximal runs.
         std::fill(cover.begin(), cover.end(), 0);
@@ -341,7 +334,8 @@ class FastSolver final : public Solver {
       cam.ip.assign(cols, 0.0, 1);
       cam.iq.assign(cols, 0.0, 1);
       // What the iterations read of the events, breaks and segments.
-      for (const Event& e : events) cam.reads.push_back(SumRead{e.j, e.x0, e.x1});
+      const auto visible = static_cast<int>(cam.cells.size());
+      for (const Event& e : events) cam.reads.push_back(SumRead{e.sign > 0 ? e.j : visible + e.j, e.x0, e.x1});
       for (const Break& b : breaks) cam.break_log.push_back(b.adds ? b.k : g_cells_int + b.k);
       cam.segments = static_cast<int>(segs.size());
       // kChains parts of whole rows, about equal in breaks.
@@ -379,8 +373,8 @@ class FastSolver final : public Solver {
           cam.column_rects[static_cast<std::size_t>(fill[static_cast<std::size_t>(x)]++)] = ColumnRect{r.ymin, r.ymax, k};
         }
       }
-      cam.sum_n.assign(cam.cells.size(), 0.0);
-      cam.sum_nb.assign(cam.cells.size(), 0.0);
+      cam.sum_n.assign(2 * cam.cells.size(), 0.0);
+      cam.sum_nb.assign(2 * cam.cells.size(), 0.0);
     }
   }
 
@@ -412,16 +406,15 @@ class FastSolver final : public Solver {
     int ymin, ymax;  // rows, inclusive
     int k;           // cell
   };
-  // An event's reads of the row's prefix sums: its columns [x0, x1), its
-  // visible cell j.
+  // An event's reads of the row's prefix sums: its columns [x0, x1), and
+  // where its sums go in Camera::sum_n, sum_nb.
   struct SumRead {
-    int j;
+    int slot;
     int x0, x1;
   };
   struct Row {
     int y = 0;
-    int ev0 = 0, ev1 = 0;    // events (and reads): closing ones in [ev0, ev_open), opening ones after
-    int ev_open = 0;
+    int ev0 = 0, ev1 = 0;    // events (and reads)
     int run0 = 0, run1 = 0;  // runs
     int seg0 = 0;            // its first segment
   };
@@ -449,7 +442,10 @@ class FastSolver final : public Solver {
     std::vector<double> colsum;   // scratch
     double ones = 0;              // per frame: sum of the view
     detail::ColumnBuffer n, base, basenb, ip, iq;  // sweep state, per column
-    std::vector<double> sum_n, sum_nb;                    // I and J per visible cell
+    // Per visible cell j, the sums of P and Q over its columns at its
+    // closing row (at j) and its opening row (at cells.size() + j): I and J
+    // are their differences.
+    std::vector<double> sum_n, sum_nb;
   };
 
   bool simd_active() const override { return simd_; }
@@ -558,17 +554,12 @@ class FastSolver final : public Solver {
                                        cam.step_lanes.data() + run.step0};
         kern.sweep_run(change, exact, n, base, basenb, cb + run.cb, row.y, run.x0, run.x1, ip, iq, carry);
       }
-      // ... and each rectangle reads its sums in O(1): a closing one adds
-      // P_{ymax+1} - 0 over its columns, an opening one starts at -P_{ymin}.
-      for (int i = row.ev0; i < row.ev_open; ++i) {
+      // ... and each rectangle reads its sums over its columns in O(1), of
+      // P_{ymax+1} when it closes and of P_{ymin} when it opens.
+      for (int i = row.ev0; i < row.ev1; ++i) {
         const SumRead& e = reads[i];
-        sum_n[e.j] += ip[e.x1] - ip[e.x0];
-        sum_nb[e.j] += iq[e.x1] - iq[e.x0];
-      }
-      for (int i = row.ev_open; i < row.ev1; ++i) {
-        const SumRead& e = reads[i];
-        sum_n[e.j] = ip[e.x0] - ip[e.x1];
-        sum_nb[e.j] = iq[e.x0] - iq[e.x1];
+        sum_n[e.slot] = ip[e.x1] - ip[e.x0];
+        sum_nb[e.slot] = iq[e.x1] - iq[e.x0];
       }
     }
     // Whole-image sums: the column prefixes at y = H.
