@@ -83,8 +83,9 @@ struct Kernels {
   // J = sum_nb[j] - sum_nb[count + j], l = lambda[k].
   void (*log_ratios)(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,
                      double A, double D, double inv_2s2, double* ratio);
-  // out[k] = max(log(a[k]), floor), lambda[k] = 1 - 1 / a[k] for k in [0, count).
-  void (*log_floor)(const double* a, double* out, double* lambda, int count, double floor);
+  // For k in [0, count): out[k] = max(log(a[k]), floor), or 0 where a[k] >
+  // ignored; out[count + k] = -out[k]; lambda[k] = 1 - 1 / a[k].
+  void (*cell_logs)(const double* a, int count, double floor, double ignored, double* out, double* lambda);
   // a[k] = s a[k] + (1 - s) / (1 + exp(t[k])); returns max |change of a[k]|.
   double (*update_absence)(double* a, const double* t, int count, double s);
   // out[k] = exp(v[k]) for k in [0, count); out may be v.

@@ -216,13 +216,18 @@ POMNET_AVX512 void log_ratios_avx512(const int* cells, int count, const double* 
   }
 }
 
-POMNET_AVX512 void log_floor_avx512(const double* a, double* out, double* lambda, int count, double floor) {
+POMNET_AVX512 void cell_logs_avx512(const double* a, int count, double floor, double ignored, double* out,
+                                    double* lambda) {
   const __m512d f = _mm512_set1_pd(floor);
   const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d zero = _mm512_setzero_pd();
   for (int k = 0; k < count; k += 8) {
     const __mmask8 m = lanes(count - k);
     const __m512d v = _mm512_mask_loadu_pd(one, m, a + k);
-    _mm512_mask_storeu_pd(out + k, m, _mm512_max_pd(log8(v), f));
+    const __mmask8 kept = _mm512_cmp_pd_mask(v, _mm512_set1_pd(ignored), _CMP_LE_OQ);
+    const __m512d l = _mm512_maskz_mov_pd(kept, _mm512_max_pd(log8(v), f));
+    _mm512_mask_storeu_pd(out + k, m, l);
+    _mm512_mask_storeu_pd(out + count + k, m, _mm512_sub_pd(zero, l));
     _mm512_mask_storeu_pd(lambda + k, m, _mm512_sub_pd(one, _mm512_div_pd(one, v)));
   }
 }
@@ -254,7 +259,7 @@ POMNET_AVX512 void exp_avx512(const double* v, double* out, int count) {
 }  // namespace
 
 const Kernels* simd_kernels() {
-  static const Kernels kernels{&sweep_run_avx512, &log_ratios_avx512, &log_floor_avx512, &update_absence_avx512,
+  static const Kernels kernels{&sweep_run_avx512, &log_ratios_avx512, &cell_logs_avx512, &update_absence_avx512,
                                &exp_avx512};
   static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
                                 __builtin_cpu_supports("avx512vl");

@@ -48,9 +48,10 @@ void log_ratios_scalar(const int* cells, int count, const double* sum_n, const d
   }
 }
 
-void log_floor_scalar(const double* a, double* out, double* lambda, int count, double floor) {
+void cell_logs_scalar(const double* a, int count, double floor, double ignored, double* out, double* lambda) {
   for (int k = 0; k < count; ++k) {
-    out[k] = std::max(std::log(a[k]), floor);
+    out[k] = a[k] <= ignored ? std::max(std::log(a[k]), floor) : 0.0;
+    out[count + k] = -out[k];
     lambda[k] = 1 - 1 / a[k];
   }
 }
@@ -72,7 +73,7 @@ void exp_scalar(const double* v, double* out, int count) {
 }  // namespace
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&sweep_run_scalar, &log_ratios_scalar, &log_floor_scalar, &update_absence_scalar,
+  static const Kernels kernels{&sweep_run_scalar, &log_ratios_scalar, &cell_logs_scalar, &update_absence_scalar,
                                &exp_scalar};
   return kernels;
 }

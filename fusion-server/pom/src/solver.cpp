@@ -478,15 +478,8 @@ class FastSolver final : public Solver {
   void begin_iteration(std::span<const double> absence) override {
     // The log each cell puts in the synthetic images (0 when left out), and
     // lambda = 1 - 1 / a of step 3.
-    const std::size_t g = absence.size();
-    double* log_a = signed_log_a_.data();
-    kernels_->log_floor(absence.data(), log_a, lambda_.data(), static_cast<int>(g), -700.0);
-    if (params_.proba_ignored < 1) {
-      for (std::size_t k = 0; k < g; ++k) {
-        if (!(absence[k] <= params_.proba_ignored)) log_a[k] = 0;
-      }
-    }
-    for (std::size_t k = 0; k < g; ++k) log_a[g + k] = -log_a[k];
+    kernels_->cell_logs(absence.data(), static_cast<int>(absence.size()), -700.0, params_.proba_ignored,
+                        signed_log_a_.data(), lambda_.data());
   }
 
   double update_absence(std::span<double> absence, std::span<const double> t) override {
@@ -611,7 +604,7 @@ Solver::Solver(Geometry geometry, Params params, SolverOptions options)
   const auto g = static_cast<std::size_t>(geometry_.nb_cells);
   pool_ = std::make_unique<Pool>(std::max(1, std::min(options_.threads, geometry_.nb_cameras())));
   absence_.resize(g);
-  log_prior_ratio_.resize(g);
+  frame_term_.resize(g);
   total_.resize(g);
   per_camera_.assign(static_cast<std::size_t>(geometry_.nb_cameras()), std::vector<double>(g, 0.0));
   present_.reserve(static_cast<std::size_t>(geometry_.nb_cameras()));
@@ -737,7 +730,7 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
 
   for (std::size_t k = 0; k < g; ++k) {
     const double p = frame.priors.empty() ? params_.prior : frame.priors[k];
-    log_prior_ratio_[k] = std::log(p / (1 - p));
+    frame_term_[k] = std::log(p / (1 - p)) + (frame.constant_term.empty() ? 0.0 : frame.constant_term[k]);
     absence_[k] = 1 - p;
   }
   auto camera_task = [&](int i) {
@@ -750,16 +743,15 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
   for (; stable < params_.stable_iterations && it < params_.max_iterations; ++it) {
     begin_iteration(absence_);
     pool_->run(static_cast<int>(present_.size()), camera_task);
-    if (frame.constant_term.empty()) {
-      std::fill(total_.begin(), total_.end(), 0.0);
-    } else {
-      std::copy(frame.constant_term.begin(), frame.constant_term.end(), total_.begin());
-    }
+    // t[k] = the frame's term plus each camera's log ratio, in one pass
+    // per camera.
+    const double* from = frame_term_.data();
     for (int c : present_) {
-      const std::vector<double>& r = per_camera_[static_cast<std::size_t>(c)];
-      for (std::size_t k = 0; k < g; ++k) total_[k] += r[k];
+      const double* r = per_camera_[static_cast<std::size_t>(c)].data();
+      for (std::size_t k = 0; k < g; ++k) total_[k] = from[k] + r[k];
+      from = total_.data();
     }
-    for (std::size_t k = 0; k < g; ++k) total_[k] += log_prior_ratio_[k];
+    if (present_.empty()) std::copy(frame_term_.begin(), frame_term_.end(), total_.begin());
     const double e = update_absence(absence_, total_);
     stable = e < params_.tolerance ? stable + 1 : 0;
     if (observer) {

@@ -154,7 +154,7 @@ class Solver {
   class Pool;
   std::unique_ptr<Pool> pool_;
   std::vector<double> absence_;
-  std::vector<double> log_prior_ratio_;
+  std::vector<double> frame_term_;  // per cell: log(p / (1 - p)) + the frame's constant term
   std::vector<double> total_;
   std::vector<std::vector<double>> per_camera_;
   std::vector<int> present_;
