@@ -107,10 +107,11 @@ POMNET_AVX512 __attribute__((noinline)) __m512d exact_lanes(__m512d m, __mmask8 
 // of the run; cb points at column x's entry of the run's view prefixes.
 // Partial is true only for a run's first and last vectors, whose lanes
 // outside the run (not in k) keep their n and prefix bases and add 0 to the
-// row's prefix sums. Every load and store is a whole, aligned vector
-// (masked stores are slow on some CPUs, AMD Zen 4 among them): the columns
-// outside the run hold values the run must not change, and the arrays are
-// padded.
+// row's prefix sums; the lanes not in `write` keep the prefix sums stored
+// there (a run's first vector: those before x0, which the row's earlier
+// runs wrote). Every load and store is a whole vector (masked stores are
+// slow on some CPUs, AMD Zen 4 among them), which the columns' padding
+// allows.
 template <bool Partial>
 POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int t, double* n, double* base,
                                      double* basenb, const double* cb, int y, __m512d yv, int x, __mmask8 k,

@@ -295,8 +295,9 @@ class FastSolver final : public Solver {
           const int x = breaks[b].x;
           while (b < breaks.size() && breaks[b].x == x) ++b;
           if (b < breaks.size()) segs.push_back(Seg{x, breaks[b].x, static_cast<int>(b)});
-          // The breaks at x end where the new segment starts (after the
-          // row's last column, nowhere: the spare slot, set below).
+          // The running sum after the breaks at x is the change of log N
+          // of the segment starting at x (at the row's last column there
+          // is none: they write the spare slot, set below).
           cam.break_seg.resize(b, b < breaks.size() ? static_cast<int>(segs.size()) - 1 : -1);
         }
         for (int i = row.run0; i < row.run1; ++i) {
