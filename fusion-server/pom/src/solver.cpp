@@ -294,7 +294,7 @@ class FastSolver final : public Solver {
         for (auto b = b0; b < breaks.size();) {
           const int x = breaks[b].x;
           while (b < breaks.size() && breaks[b].x == x) ++b;
-          if (b < breaks.size()) segs.push_back(Seg{x, breaks[b].x, static_cast<int>(b)});
+          if (b < breaks.size()) segs.push_back(Seg{x, breaks[b].x});
           // The running sum after the breaks at x is the change of log N
           // of the segment starting at x (at the row's last column there
           // is none: they write the spare slot, set below).
@@ -397,11 +397,10 @@ class FastSolver final : public Solver {
     int k;      // ... cell k's log a ...
     bool adds;  // ... is added (or taken out) from there on
   };
-  // Columns [x0, x1) where log N changes by one constant, made by the
-  // breaks from the row's first up to b1.
+  // Columns [x0, x1) between two break columns of a row, where log N
+  // changes by one constant.
   struct Seg {
     int x0, x1;
-    int b1;
   };
   struct ColumnRect {
     int ymin, ymax;  // rows, inclusive
