@@ -58,12 +58,21 @@ struct RunChange {
 // Below kDeepN, products of factors lose N (or never get it back once a
 // tiny a_k's rectangle closes): where N before or after a row is below it
 // (or the product is not a number), the sweep takes the exact value instead,
-// at(ctx, x, y): N at column x on row y, after that row's events.
+// at(ctx, x, y): N at column x on row y, after that row's events. at ==
+// nullptr tells the sweep that N stays above kDeepN everywhere (see
+// kShallowLogSum), so it checks nothing.
 inline constexpr double kDeepN = 1e-260;
 struct ExactN {
   double (*at)(const void* ctx, int x, int y);
   const void* ctx;
 };
+
+// N at any pixel is a product of some of the a_k <= 1, so it is at least the
+// product of all of them. When their log sum is at least this (log kDeepN
+// plus a margin far beyond rounding), no N, no factor and no running product
+// of a row's factors leaves [e^-559, e^559]: nothing underflows, and the
+// sweep needs no check.
+inline constexpr double kShallowLogSum = -598.67 + 40;
 
 struct Kernels {
   // One run of columns [x0, x1) at row y (see RunChange): for each x, p =
@@ -84,8 +93,11 @@ struct Kernels {
   void (*log_ratios)(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,
                      double A, double D, double inv_2s2, double* ratio);
   // For k in [0, count): out[k] = max(log(a[k]), floor), or 0 where a[k] >
-  // ignored; out[count + k] = -out[k]; lambda[k] = 1 - 1 / a[k].
-  void (*cell_logs)(const double* a, int count, double floor, double ignored, double* out, double* lambda);
+  // ignored; out[count + k] = -out[k]; factor[k] = a[k] and factor[count +
+  // k] = 1 / a[k], or 1 and 1 where a[k] > ignored; lambda[k] = 1 - 1 /
+  // a[k]. Returns the sum of out[k] over k < count.
+  double (*cell_logs)(const double* a, int count, double floor, double ignored, double* out, double* factor,
+                      double* lambda);
   // a[k] = s a[k] + (1 - s) / (1 + exp(t[k])); returns max |change of a[k]|.
   double (*update_absence)(double* a, const double* t, int count, double s);
   // out[k] = exp(v[k]) for k in [0, count); out may be v.

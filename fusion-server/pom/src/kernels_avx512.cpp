@@ -112,7 +112,7 @@ POMNET_AVX512 __attribute__((noinline)) __m512d exact_lanes(__m512d m, __mmask8 
 // runs wrote). Every load and store is a whole vector (masked stores are
 // slow on some CPUs, AMD Zen 4 among them), which the columns' padding
 // allows.
-template <bool Partial>
+template <bool Partial, bool Checked>
 POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int t, double* n, double* base,
                                      double* basenb, const double* cb, int y, __m512d yv, int x, __mmask8 k,
                                      __mmask8 write, double* ip, double* iq, __m512d& cp, __m512d& cq) {
@@ -129,10 +129,12 @@ POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int 
   const __m512i seg = _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(change.step_lanes + t)));
   const __m512d factor = _mm512_permutex2var_pd(_mm512_load_pd(f), seg, _mm512_load_pd(f + 8));
   __m512d m = _mm512_mul_pd(old_n, factor);
-  // (_mm512_min_pd returns its second operand where either is NaN.)
-  const __mmask8 deep =
-      _mm512_mask_cmp_pd_mask(k, _mm512_min_pd(old_n, m), _mm512_set1_pd(kDeepN), _CMP_NGE_UQ);
-  if (deep) m = exact_lanes(m, deep, exact, x, y);
+  if constexpr (Checked) {
+    // (_mm512_min_pd returns its second operand where either is NaN.)
+    const __mmask8 deep =
+        _mm512_mask_cmp_pd_mask(k, _mm512_min_pd(old_n, m), _mm512_set1_pd(kDeepN), _CMP_NGE_UQ);
+    if (deep) m = exact_lanes(m, deep, exact, x, y);
+  }
   // The bases keep P_y and Q_y with the new n: base + m y = P_y.
   __m512d b = _mm512_fnmadd_pd(m, yv, p);
   __m512d bnb = _mm512_fnmadd_pd(m, c, q);
@@ -162,7 +164,8 @@ POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int 
   cq = last_lane(sq);
 }
 
-POMNET_AVX512 void sweep_run_avx512(const RunChange& change_in, const ExactN& exact, double* n, double* base,
+template <bool Checked>
+POMNET_AVX512 inline void sweep_run(const RunChange& change_in, const ExactN& exact, double* n, double* base,
                                     double* basenb, const double* cb, int y, int x0, int x1, double* ip,
                                     double* iq, double* carry) {
   // (By value: the stores below could alias the caller's struct, which would
@@ -182,19 +185,29 @@ POMNET_AVX512 void sweep_run_avx512(const RunChange& change_in, const ExactN& ex
   int t = 0;
   if (x < x0) {
     const auto head = static_cast<__mmask8>(lanes(x1 - x) & ~lanes(x0 - x));
-    sweep_step<true>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, head,
+    sweep_step<true, Checked>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, head,
                      static_cast<__mmask8>(~lanes(x0 - x)), ip, iq, cp, cq);
     x += 8;
   }
   for (; x + 8 <= x1; x += 8) {
-    sweep_step<false>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, 0xFF, 0xFF, ip, iq, cp, cq);
+    sweep_step<false, Checked>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, 0xFF, 0xFF, ip, iq, cp, cq);
   }
   if (x < x1) {
-    sweep_step<true>(change, exact, t, n, base, basenb, cb + (x - x0), y, yv, x, lanes(x1 - x), 0xFF, ip, iq,
+    sweep_step<true, Checked>(change, exact, t, n, base, basenb, cb + (x - x0), y, yv, x, lanes(x1 - x), 0xFF, ip, iq,
                      cp, cq);
   }
   carry[0] = _mm512_cvtsd_f64(cp);
   carry[1] = _mm512_cvtsd_f64(cq);
+}
+
+POMNET_AVX512 void sweep_run_avx512(const RunChange& change, const ExactN& exact, double* n, double* base,
+                                    double* basenb, const double* cb, int y, int x0, int x1, double* ip,
+                                    double* iq, double* carry) {
+  if (exact.at) {
+    sweep_run<true>(change, exact, n, base, basenb, cb, y, x0, x1, ip, iq, carry);
+  } else {
+    sweep_run<false>(change, exact, n, base, basenb, cb, y, x0, x1, ip, iq, carry);
+  }
 }
 
 POMNET_AVX512 void log_ratios_avx512(const int* cells, int count, const double* sum_n, const double* sum_nb,
@@ -217,20 +230,26 @@ POMNET_AVX512 void log_ratios_avx512(const int* cells, int count, const double* 
   }
 }
 
-POMNET_AVX512 void cell_logs_avx512(const double* a, int count, double floor, double ignored, double* out,
-                                    double* lambda) {
+POMNET_AVX512 double cell_logs_avx512(const double* a, int count, double floor, double ignored, double* out,
+                                      double* factor, double* lambda) {
   const __m512d f = _mm512_set1_pd(floor);
   const __m512d one = _mm512_set1_pd(1.0);
   const __m512d zero = _mm512_setzero_pd();
+  __m512d sum = zero;
   for (int k = 0; k < count; k += 8) {
     const __mmask8 m = lanes(count - k);
     const __m512d v = _mm512_mask_loadu_pd(one, m, a + k);
     const __mmask8 kept = _mm512_cmp_pd_mask(v, _mm512_set1_pd(ignored), _CMP_LE_OQ);
     const __m512d l = _mm512_maskz_mov_pd(kept, _mm512_max_pd(log8(v), f));
+    const __m512d inverse = _mm512_div_pd(one, v);
     _mm512_mask_storeu_pd(out + k, m, l);
     _mm512_mask_storeu_pd(out + count + k, m, _mm512_sub_pd(zero, l));
-    _mm512_mask_storeu_pd(lambda + k, m, _mm512_sub_pd(one, _mm512_div_pd(one, v)));
+    _mm512_mask_storeu_pd(factor + k, m, _mm512_mask_mov_pd(one, kept, v));
+    _mm512_mask_storeu_pd(factor + count + k, m, _mm512_mask_mov_pd(one, kept, inverse));
+    _mm512_mask_storeu_pd(lambda + k, m, _mm512_sub_pd(one, inverse));
+    sum = _mm512_mask_add_pd(sum, m, sum, l);
   }
+  return _mm512_reduce_add_pd(sum);
 }
 
 POMNET_AVX512 double update_absence_avx512(double* a, const double* t, int count, double s) {

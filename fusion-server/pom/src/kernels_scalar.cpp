@@ -22,7 +22,7 @@ void sweep_run_scalar(const RunChange& change, const ExactN& exact, double* n, d
     const double p = base[x] + n[x] * yd;
     const double q = basenb[x] + n[x] * c;
     double m = n[x] * change.factor[s];
-    if (!(n[x] >= kDeepN && m >= kDeepN)) m = exact.at(exact.ctx, x, y);
+    if (exact.at && !(n[x] >= kDeepN && m >= kDeepN)) m = exact.at(exact.ctx, x, y);
     base[x] = p - m * yd;
     basenb[x] = q - m * c;
     n[x] = m;
@@ -48,12 +48,19 @@ void log_ratios_scalar(const int* cells, int count, const double* sum_n, const d
   }
 }
 
-void cell_logs_scalar(const double* a, int count, double floor, double ignored, double* out, double* lambda) {
+double cell_logs_scalar(const double* a, int count, double floor, double ignored, double* out, double* factor,
+                        double* lambda) {
+  double sum = 0;
   for (int k = 0; k < count; ++k) {
-    out[k] = a[k] <= ignored ? std::max(std::log(a[k]), floor) : 0.0;
+    const bool kept = a[k] <= ignored;
+    out[k] = kept ? std::max(std::log(a[k]), floor) : 0.0;
     out[count + k] = -out[k];
+    factor[k] = kept ? a[k] : 1.0;
+    factor[count + k] = kept ? 1 / a[k] : 1.0;
     lambda[k] = 1 - 1 / a[k];
+    sum += out[k];
   }
+  return sum;
 }
 
 double update_absence_scalar(double* a, const double* t, int count, double s) {

@@ -233,6 +233,7 @@ class FastSolver final : public Solver {
     const auto g_cells = static_cast<std::size_t>(geometry_.nb_cells);
     const int g_cells_int = geometry_.nb_cells;
     signed_log_a_.resize(2 * g_cells);
+    signed_factor_.resize(2 * g_cells);
     lambda_.resize(g_cells);
     cams_.resize(static_cast<std::size_t>(geometry_.nb_cameras()));
     // Columns are padded so vector kernels may read a little past W + 1.
@@ -423,10 +424,11 @@ class FastSolver final : public Solver {
     std::vector<SumRead> reads;  // per event, by row
     std::vector<Run> runs;       // by row
     std::vector<Row> rows;       // rows with events, in order
-    // Per break (by row, by column): its entry in signed_log_a_ (k for +log
-    // a_k, nb_cells + k for -log a_k), and the segment whose change of log
-    // N is its row's running sum of breaks once the break's column is
-    // passed (segments.size() for a row's last column: a spare).
+    // Per break (by row, by column): its entry in signed_log_a_ and
+    // signed_factor_ (k where a_k enters N, nb_cells + k where it leaves),
+    // and the segment whose change of N is its row's running fold of breaks
+    // once the break's column is passed (segments.size() for a row's last
+    // column: a spare).
     std::vector<int> break_log;
     std::vector<int> break_seg;
     int segments = 0;
@@ -476,10 +478,12 @@ class FastSolver final : public Solver {
   }
 
   void begin_iteration(std::span<const double> absence) override {
-    // The log each cell puts in the synthetic images (0 when left out), and
-    // lambda = 1 - 1 / a of step 3.
-    kernels_->cell_logs(absence.data(), static_cast<int>(absence.size()), -700.0, params_.proba_ignored,
-                        signed_log_a_.data(), lambda_.data());
+    // The log and the factor each cell puts in the synthetic images (0 and 1
+    // when left out), and lambda = 1 - 1 / a of step 3.
+    const double log_sum =
+        kernels_->cell_logs(absence.data(), static_cast<int>(absence.size()), -700.0, params_.proba_ignored,
+                            signed_log_a_.data(), signed_factor_.data(), lambda_.data());
+    shallow_ = log_sum >= detail::kShallowLogSum;
   }
 
   double update_absence(std::span<double> absence, std::span<const double> t) override {
@@ -505,38 +509,19 @@ class FastSolver final : public Solver {
     double* sum_n = cam.sum_n.data();
     double* sum_nb = cam.sum_nb.data();
     const double* log_a = signed_log_a_.data();
-    // Each segment's change of log N this iteration (static geometry, this
-    // iteration's logs), and its exponential, all at once. Every break
-    // stores the running sum at its segment and the last one at a column
-    // wins: no branch on where a segment's breaks end (it mispredicts at
-    // most segments; ~7 % of a 320x240 solve). A row's breaks sum to 0 (each
-    // event's log enters and leaves), so the sum runs on across rows; it is
-    // taken in kChains parts of whole rows at once, whose adds do not wait
-    // on each other.
-    {
-      const int* break_log = cam.break_log.data();
-      const int* break_seg = cam.break_seg.data();
-      double* sd = cam.seg_factor.data();
-      const auto& part = cam.break_parts;  // kChains + 1 bounds
-      const int common = cam.break_parts_common;
-      double v[kChains] = {};
-      for (int j = 0; j < common; ++j) {
-        for (int c = 0; c < kChains; ++c) {
-          const int b = part[c] + j;
-          v[c] += log_a[break_log[b]];
-          sd[break_seg[b]] = v[c];
-        }
-      }
-      for (int c = 0; c < kChains; ++c) {
-        for (int b = part[c] + common; b < part[c + 1]; ++b) {
-          v[c] += log_a[break_log[b]];
-          sd[break_seg[b]] = v[c];
-        }
-      }
-      kern.exp(sd, sd, cam.segments);
+    // Each segment's factor this iteration (static geometry, this
+    // iteration's a_k): a running product of its row's a_k (opening) and 1 /
+    // a_k (closing) over the breaks when nothing can underflow (shallow_),
+    // else the exponential of a running sum of their logs.
+    if (shallow_) {
+      segment_factors(cam, signed_factor_.data(), 1.0, [](double& v, double f) { v *= f; });
+    } else {
+      segment_factors(cam, log_a, 0.0, [](double& v, double l) { v += l; });
+      kern.exp(cam.seg_factor.data(), cam.seg_factor.data(), cam.segments);
     }
     const ExactContext exact_context{&cam, log_a};
-    const detail::ExactN exact{&exact_n, &exact_context};
+    const detail::ExactN exact =
+        shallow_ ? detail::ExactN{nullptr, nullptr} : detail::ExactN{&exact_n, &exact_context};
     for (const Row& row : cam.rows) {
       // The row's rectangles enter (opening) or leave (closing) N, the
       // columns follow, and P_y, Q_y are summed along the row's runs ...
@@ -571,6 +556,36 @@ class FastSolver final : public Solver {
                     inv_2s2, ratio.data());
   }
 
+  // Every break folds its cell's value (of `values`, at break_log) into the
+  // running value and stores it at its segment; the last one at a column
+  // wins: no branch on where a segment's breaks end (it mispredicts at most
+  // segments; ~7 % of a 320x240 solve). A row's breaks cancel (each event's
+  // value enters and leaves), so the fold runs on across rows; it is taken in
+  // kChains parts of whole rows at once, which do not wait on each other.
+  template <typename Fold>
+  static void segment_factors(Camera& cam, const double* values, double identity, Fold fold) {
+    const int* break_log = cam.break_log.data();
+    const int* break_seg = cam.break_seg.data();
+    double* sd = cam.seg_factor.data();
+    const auto& part = cam.break_parts;  // kChains + 1 bounds
+    const int common = cam.break_parts_common;
+    double v[kChains];
+    std::fill(v, v + kChains, identity);
+    for (int j = 0; j < common; ++j) {
+      for (int c = 0; c < kChains; ++c) {
+        const int b = part[c] + j;
+        fold(v[c], values[break_log[b]]);
+        sd[break_seg[b]] = v[c];
+      }
+    }
+    for (int c = 0; c < kChains; ++c) {
+      for (int b = part[c] + common; b < part[c + 1]; ++b) {
+        fold(v[c], values[break_log[b]]);
+        sd[break_seg[b]] = v[c];
+      }
+    }
+  }
+
   // N at column x on row y, exactly: exp of the sum of the logs of the
   // rectangles covering it (the sweep's fallback, see detail::kDeepN).
   struct ExactContext {
@@ -592,6 +607,10 @@ class FastSolver final : public Solver {
   bool simd_ = false;
   // Per iteration: log a_k (0 for cells above proba_ignored), then -log a_k.
   std::vector<double> signed_log_a_;
+  // Per iteration: a_k (1 for cells above proba_ignored), then 1 / a_k.
+  std::vector<double> signed_factor_;
+  // This iteration, no N can fall below detail::kDeepN (see kShallowLogSum).
+  bool shallow_ = false;
   std::vector<double> lambda_;  // per iteration: 1 - 1 / a_k
   std::vector<Camera> cams_;
 };
