@@ -234,6 +234,37 @@ TEST_P(BothSolvers, ReportsEachIterationWithoutAllocating) {
   }
 }
 
+// A cell a camera does not see gets no log ratio from it: exactly 0, in
+// every iteration, whichever kernels run.
+TEST_P(BothSolvers, CellOutOfViewGetsNoRatioFromThatCamera) {
+  Room room = make_room(2);
+  const std::vector<int> hidden = {0, 7, 24};
+  for (int k : hidden) room.geometry.rectangles[0][static_cast<std::size_t>(k)] = PomRect::not_visible();
+  const auto v0 = render(room, 0, {6, 18});
+  const auto v1 = render(room, 1, {6, 18});
+  const View views[] = {View::from_mask(v0.data()), View::from_mask(v1.data())};
+  for (bool simd : {true, false}) {
+    auto solver = make(room.geometry, GetParam(), {}, 1, simd);
+    struct Recorder : IterationObserver {
+      std::vector<int> hidden;
+      int iterations = 0;
+      void on_iteration(const IterationInfo& info) override {
+        ++iterations;
+        for (int k : hidden) {
+          EXPECT_EQ(info.camera_log_ratio[0][static_cast<std::size_t>(k)], 0.0)
+              << "cell " << k << ", iteration " << info.iteration;
+        }
+        // The cells it sees do get one.
+        EXPECT_NE(info.camera_log_ratio[0][6], 0.0);
+      }
+    } rec;
+    rec.hidden = hidden;
+    Solution s;
+    ASSERT_TRUE(solver->solve(Frame{views, {}, {}}, s, &rec).ok());
+    EXPECT_EQ(rec.iterations, s.iterations);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Pom, BothSolvers, ::testing::Values(SolverKind::naive, SolverKind::fast),
                          [](const auto& p) { return std::string(solver_kind_name(p.param)); });
 

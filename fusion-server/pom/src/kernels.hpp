@@ -86,12 +86,14 @@ struct Kernels {
   // runs, with the carry, and keeps what the row's earlier runs wrote.
   void (*sweep_run)(const RunChange& change, const ExactN& exact, double* n, double* base, double* basenb,
                     const double* cb, int y, int x0, int x1, double* ip, double* iq, double* carry);
-  // For j in [0, count), k = cells[j]: ratio[k] = the cell's log ratio
-  // (x0^2 - x1^2) * inv_2s2 with x1 = (D + I - 2J) / (A + I),
-  // x0 = (D + l (I - 2J)) / (A + l I), I = sum_n[j] - sum_n[count + j],
-  // J = sum_nb[j] - sum_nb[count + j], l = lambda[k].
-  void (*log_ratios)(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,
-                     double A, double D, double inv_2s2, double* ratio);
+  // For k in [0, count): ratio[k] = the cell's log ratio (x0 - x1) (x0 +
+  // x1) inv_2s2 with x1 = (D + I - 2J) / (A + I), x0 = (D + l (I - 2J)) /
+  // (A + l I), I = sum_n[k] - sum_n[count + k], J = sum_nb[k] -
+  // sum_nb[count + k], l = lambda[k]. A cell not in the view (I = J = 0,
+  // so x0 = x1) gets exactly 0, which x0^2 - x1^2 with a fused multiply-
+  // subtract would not give.
+  void (*log_ratios)(int count, const double* sum_n, const double* sum_nb, const double* lambda, double A,
+                     double D, double inv_2s2, double* ratio);
   // For k in [0, count): out[k] = max(log(a[k]), floor), or 0 where a[k] >
   // ignored; out[count + k] = -out[k]; factor[k] = a[k] and factor[count +
   // k] = 1 / a[k], or 1 and 1 where a[k] > ignored; lambda[k] = 1 - 1 /

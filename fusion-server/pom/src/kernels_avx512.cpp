@@ -210,23 +210,22 @@ POMNET_AVX512 void sweep_run_avx512(const RunChange& change, const ExactN& exact
   }
 }
 
-POMNET_AVX512 void log_ratios_avx512(const int* cells, int count, const double* sum_n, const double* sum_nb,
-                                     const double* lambda, double A, double D, double inv_2s2, double* ratio) {
+POMNET_AVX512 void log_ratios_avx512(int count, const double* sum_n, const double* sum_nb, const double* lambda,
+                                     double A, double D, double inv_2s2, double* ratio) {
   const __m512d av = _mm512_set1_pd(A);
   const __m512d dv = _mm512_set1_pd(D);
   const __m512d sv = _mm512_set1_pd(inv_2s2);
-  for (int j = 0; j < count; j += 8) {
-    const __mmask8 m = lanes(count - j);
-    const __m256i idx = _mm256_maskz_loadu_epi32(m, cells + j);
-    const __m512d i = _mm512_sub_pd(_mm512_maskz_loadu_pd(m, sum_n + j), _mm512_maskz_loadu_pd(m, sum_n + count + j));
+  for (int k = 0; k < count; k += 8) {
+    const __mmask8 m = lanes(count - k);
+    const __m512d i = _mm512_sub_pd(_mm512_maskz_loadu_pd(m, sum_n + k), _mm512_maskz_loadu_pd(m, sum_n + count + k));
     const __m512d jj =
-        _mm512_sub_pd(_mm512_maskz_loadu_pd(m, sum_nb + j), _mm512_maskz_loadu_pd(m, sum_nb + count + j));
+        _mm512_sub_pd(_mm512_maskz_loadu_pd(m, sum_nb + k), _mm512_maskz_loadu_pd(m, sum_nb + count + k));
     const __m512d t = _mm512_fnmadd_pd(_mm512_set1_pd(2.0), jj, i);
-    const __m512d l = _mm512_mask_i32gather_pd(_mm512_set1_pd(1.0), m, idx, lambda, 8);
+    const __m512d l = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), m, lambda + k);
     const __m512d x1 = _mm512_div_pd(_mm512_add_pd(dv, t), _mm512_add_pd(av, i));
     const __m512d x0 = _mm512_div_pd(_mm512_fmadd_pd(l, t, dv), _mm512_fmadd_pd(l, i, av));
-    const __m512d r = _mm512_mul_pd(_mm512_fmsub_pd(x0, x0, _mm512_mul_pd(x1, x1)), sv);
-    _mm512_mask_i32scatter_pd(ratio, m, idx, r, 8);
+    const __m512d r = _mm512_mul_pd(_mm512_mul_pd(_mm512_sub_pd(x0, x1), _mm512_add_pd(x0, x1)), sv);
+    _mm512_mask_storeu_pd(ratio + k, m, r);
   }
 }
 

@@ -35,16 +35,15 @@ void sweep_run_scalar(const RunChange& change, const ExactN& exact, double* n, d
   carry[1] = sq;
 }
 
-void log_ratios_scalar(const int* cells, int count, const double* sum_n, const double* sum_nb, const double* lambda,
-                       double A, double D, double inv_2s2, double* ratio) {
-  for (int j = 0; j < count; ++j) {
-    const int k = cells[j];
-    const double i = sum_n[j] - sum_n[count + j];
-    const double t = i - 2 * (sum_nb[j] - sum_nb[count + j]);
+void log_ratios_scalar(int count, const double* sum_n, const double* sum_nb, const double* lambda, double A,
+                       double D, double inv_2s2, double* ratio) {
+  for (int k = 0; k < count; ++k) {
+    const double i = sum_n[k] - sum_n[count + k];
+    const double t = i - 2 * (sum_nb[k] - sum_nb[count + k]);
     const double l = lambda[k];
     const double x1 = (D + t) / (A + i);
     const double x0 = (D + l * t) / (A + l * i);
-    ratio[k] = (x0 * x0 - x1 * x1) * inv_2s2;
+    ratio[k] = (x0 - x1) * (x0 + x1) * inv_2s2;
   }
 }
 

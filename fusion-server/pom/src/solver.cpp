@@ -250,10 +250,9 @@ class FastSolver final : public Solver {
       for (int k = 0; k < geometry_.nb_cells; ++k) {
         const PomRect& r = rects[static_cast<std::size_t>(k)];
         if (!r.visible()) continue;
-        const int j = static_cast<int>(cam.cells.size());
         cam.cells.push_back(k);
-        by_row[static_cast<std::size_t>(r.ymin)].push_back(Event{j, k, r.xmin, r.xmax + 1, -1});
-        by_row[static_cast<std::size_t>(r.ymax) + 1].push_back(Event{j, k, r.xmin, r.xmax + 1, +1});
+        by_row[static_cast<std::size_t>(r.ymin)].push_back(Event{k, r.xmin, r.xmax + 1, -1});
+        by_row[static_cast<std::size_t>(r.ymax) + 1].push_back(Event{k, r.xmin, r.xmax + 1, +1});
       }
       int cb_size = 8;  // slack before the first run: the first vector step may point up to 7 columns before it
       for (int y = 0; y <= h; ++y) {
@@ -336,8 +335,7 @@ class FastSolver final : public Solver {
       cam.ip.assign(cols, 0.0, 1);
       cam.iq.assign(cols, 0.0, 1);
       // What the iterations read of the events, breaks and segments.
-      const auto visible = static_cast<int>(cam.cells.size());
-      for (const Event& e : events) cam.reads.push_back(SumRead{e.sign > 0 ? e.j : visible + e.j, e.x0, e.x1});
+      for (const Event& e : events) cam.reads.push_back(SumRead{e.sign > 0 ? e.k : g_cells_int + e.k, e.x0, e.x1});
       for (const Break& b : breaks) cam.break_log.push_back(b.adds ? b.k : g_cells_int + b.k);
       cam.segments = static_cast<int>(segs.size());
       // kChains parts of whole rows, about equal in breaks.
@@ -375,15 +373,15 @@ class FastSolver final : public Solver {
           cam.column_rects[static_cast<std::size_t>(fill[static_cast<std::size_t>(x)]++)] = ColumnRect{r.ymin, r.ymax, k};
         }
       }
-      cam.sum_n.assign(2 * cam.cells.size(), 0.0);
-      cam.sum_nb.assign(2 * cam.cells.size(), 0.0);
+      // The cells not visible here keep 0, 0.
+      cam.sum_n.assign(2 * g_cells, 0.0);
+      cam.sum_nb.assign(2 * g_cells, 0.0);
     }
   }
 
  private:
   static constexpr int kChains = 4;
   struct Event {
-    int j;       // index among the camera's visible cells
     int k;       // cell
     int x0, x1;  // columns [xmin, xmax + 1)
     int sign;    // -1 opening (ymin == y), +1 closing (ymax + 1 == y)
@@ -444,9 +442,9 @@ class FastSolver final : public Solver {
     std::vector<double> colsum;   // scratch
     double ones = 0;              // per frame: sum of the view
     detail::ColumnBuffer n, base, basenb, ip, iq;  // sweep state, per column
-    // Per visible cell j, the sums of P and Q over its columns at its
-    // closing row (at j) and its opening row (at cells.size() + j): I and J
-    // are their differences.
+    // Per cell k, the sums of P and Q over its columns at its closing row
+    // (at k) and its opening row (at nb_cells + k): I and J are their
+    // differences (0 where k is not visible).
     std::vector<double> sum_n, sum_nb;
   };
 
@@ -552,8 +550,7 @@ class FastSolver final : public Solver {
     const double diff = area + (2 * snb - cam.ones);
     const double inv_2s2 = 1 / (2 * params_.sigma2);
     (void)absence;  // lambda_ holds what step 3 needs of it
-    kern.log_ratios(cam.cells.data(), static_cast<int>(cam.cells.size()), sum_n, sum_nb, lambda_.data(), area, diff,
-                    inv_2s2, ratio.data());
+    kern.log_ratios(geometry_.nb_cells, sum_n, sum_nb, lambda_.data(), area, diff, inv_2s2, ratio.data());
   }
 
   // Every break folds its cell's value (of `values`, at break_log) into the
