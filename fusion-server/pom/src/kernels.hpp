@@ -41,18 +41,44 @@ class ColumnBuffer {
   std::size_t count_ = 0;
 };
 
-// How a row changes N over one run of its columns. The row's breaks (where
-// an opening or closing rectangle's columns start or end) split it into
-// segments, each with one factor: the exponential of the change of log N
-// there. The run's vector steps start at column x0 & ~7, 8 columns each;
-// lane i of step t (column (x0 & ~7) + 8 t + i) takes factor[step_base[t] +
-// byte i of step_lanes[t]], with step_base[t] a multiple of 8 and the byte at
+// A camera's sweep: its event rows in order, each with runs of columns
+// (the union of its events' columns, maximal runs) and its events' reads.
+//
+// How a row changes N over a run: the row's breaks (where an opening or
+// closing rectangle's columns start or end) split it into segments, each
+// with one factor, the change of N there. The run's vector steps start at
+// column x0 & ~7, 8 columns each; lane i of the run's step t (column (x0 &
+// ~7) + 8 t + i) takes factor[step_base[step0 + t] + byte i of
+// step_lanes[step0 + t]], with step_base a multiple of 8 and the byte at
 // most 15 (lanes outside the run repeat a neighbour's). factor is 64-byte
-// aligned and may be read 16 values from any step_base.
-struct RunChange {
-  const double* factor;
+// aligned and may be read 16 values from any step_base. cb + run.cb points
+// at the view's column prefixes CB_y over the run's columns (aligned as the
+// columns are: cb[run.cb + x - x0] at x % 8 == 0 is 64-byte aligned).
+struct SweepRun {
+  int x0, x1;  // columns [x0, x1)
+  int cb;      // offset of its view prefixes in SweepPlan::cb
+  int step0;   // its first vector step in step_base, step_lanes
+};
+// An event's read of its row's prefix sums: its columns [x0, x1), and
+// where its sums go in sum_n, sum_nb.
+struct SumRead {
+  int slot;
+  int x0, x1;
+};
+struct SweepRow {
+  int y;
+  int run0, run1;    // its runs
+  int read0, read1;  // its events' reads
+};
+struct SweepPlan {
+  const SweepRow* rows;
+  int row_count;
+  const SweepRun* runs;
+  const SumRead* reads;
   const int* step_base;
   const std::uint64_t* step_lanes;
+  const double* factor;  // per segment, this iteration
+  const double* cb;      // this frame
 };
 
 // Below kDeepN, products of factors lose N (or never get it back once a
@@ -75,17 +101,17 @@ struct ExactN {
 inline constexpr double kShallowLogSum = -598.67 + 40;
 
 struct Kernels {
-  // One run of columns [x0, x1) at row y (see RunChange): for each x, p =
-  // base[x] + n[x] * y and q = basenb[x] + n[x] * cb[x - x0] are P_y and Q_y;
-  // m = n[x] * the column's factor (or exact.at, see kDeepN); n[x] = m,
-  // base[x] = p - m * y, basenb[x] = q - m * cb[x - x0] (so the prefixes at
-  // row y are kept); and p, q are summed along x from carry: ip[x0] =
-  // carry[0], ip[x + 1] = ip[x] + p, same for iq with carry[1]; on return
-  // carry holds ip[x1], iq[x1]. A row's runs, in order, pass the carry on
-  // (its first starts from 0): the vector kernel may write ip and iq between
-  // runs, with the carry, and keeps what the row's earlier runs wrote.
-  void (*sweep_run)(const RunChange& change, const ExactN& exact, double* n, double* base, double* basenb,
-                    const double* cb, int y, int x0, int x1, double* ip, double* iq, double* carry);
+  // Each row of the plan in order (see SweepPlan); n, base and basenb hold
+  // 1, 0 and 0 on every column at the start (the caller's). For each x of each run, p = base[x]
+  // + n[x] * y and q = basenb[x] + n[x] * CB_y[x] are P_y and Q_y; m = n[x]
+  // * the column's factor (or exact.at, see kDeepN); n[x] = m, base[x] = p
+  // - m * y, basenb[x] = q - m * CB_y[x] (so the prefixes at row y are
+  // kept); and p, q are summed along the row from 0 at its first run: ip[x0]
+  // = the sum before x0, ip[x + 1] = ip[x] + p, same for iq (written between
+  // runs too). Then each of the row's reads: sum_n[slot] = ip[x1] - ip[x0],
+  // sum_nb[slot] = iq[x1] - iq[x0].
+  void (*sweep)(const SweepPlan& plan, const ExactN& exact, double* n, double* base, double* basenb, double* ip,
+                double* iq, double* sum_n, double* sum_nb);
   // For k in [0, count): ratio[k] = the cell's log ratio (x0 - x1) (x0 +
   // x1) inv_2s2 with x1 = (D + I - 2J) / (A + I), x0 = (D + l (I - 2J)) /
   // (A + l I), I = sum_n[k] - sum_n[count + k], J = sum_nb[k] -

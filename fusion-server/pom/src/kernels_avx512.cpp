@@ -103,17 +103,17 @@ POMNET_AVX512 __attribute__((noinline)) __m512d exact_lanes(__m512d m, __mmask8 
   return _mm512_load_pd(v);
 }
 
-// One step of sweep_run over the 8 columns from x (a multiple of 8), step t
-// of the run; cb points at column x's entry of the run's view prefixes.
-// Partial is true only for a run's first and last vectors, whose lanes
-// outside the run (not in k) keep their n and prefix bases and add 0 to the
-// row's prefix sums; the lanes not in `write` keep the prefix sums stored
-// there (a run's first vector: those before x0, which the row's earlier
-// runs wrote). Every load and store is a whole vector (masked stores are
-// slow on some CPUs, AMD Zen 4 among them), which the columns' padding
-// allows.
+// One vector step of a run (see SweepPlan) over the 8 columns from x (a
+// multiple of 8); step is its entry in step_base, step_lanes, and cb points
+// at column x's view prefix. Partial is true only for a run's first and
+// last vectors, whose lanes outside the run (not in k) keep their n and
+// prefix bases and add 0 to the row's prefix sums; the lanes not in `write`
+// keep the prefix sums stored there (a run's first vector: those before x0,
+// which the row's earlier runs wrote). Every load and store is a whole
+// vector (masked stores are slow on some CPUs, AMD Zen 4 among them), which
+// the columns' padding allows.
 template <bool Partial, bool Checked>
-POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int t, double* n, double* base,
+POMNET_AVX512 inline void sweep_step(const SweepPlan& plan, const ExactN& exact, int step, double* n, double* base,
                                      double* basenb, const double* cb, int y, __m512d yv, int x, __mmask8 k,
                                      __mmask8 write, double* ip, double* iq, __m512d& cp, __m512d& cq) {
   const __m512d old_n = _mm512_load_pd(n + x);
@@ -125,8 +125,9 @@ POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int 
   __m512d q = _mm512_fmadd_pd(old_n, c, old_bnb);
   // The 8 columns' factors: a permutation of the 16 segment values from the
   // step's (aligned) base.
-  const double* f = change.factor + change.step_base[t];
-  const __m512i seg = _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(change.step_lanes + t)));
+  const double* f = plan.factor + plan.step_base[step];
+  const __m512i seg =
+      _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(plan.step_lanes + step)));
   const __m512d factor = _mm512_permutex2var_pd(_mm512_load_pd(f), seg, _mm512_load_pd(f + 8));
   __m512d m = _mm512_mul_pd(old_n, factor);
   if constexpr (Checked) {
@@ -165,48 +166,60 @@ POMNET_AVX512 inline void sweep_step(RunChange change, const ExactN& exact, int 
 }
 
 template <bool Checked>
-POMNET_AVX512 inline void sweep_run(const RunChange& change_in, const ExactN& exact, double* n, double* base,
-                                    double* basenb, const double* cb, int y, int x0, int x1, double* ip,
-                                    double* iq, double* carry) {
+POMNET_AVX512 void sweep_rows(const SweepPlan& plan_in, const ExactN& exact, double* n, double* base,
+                              double* basenb, double* ip, double* iq, double* sum_n, double* sum_nb) {
   // (By value: the stores below could alias the caller's struct, which would
   // then be read again at every step.)
-  const RunChange change = change_in;
-  ip[x0] = carry[0];
-  iq[x0] = carry[1];
-  const __m512d yv = _mm512_set1_pd(y);
-  __m512d cp = _mm512_set1_pd(carry[0]);
-  __m512d cq = _mm512_set1_pd(carry[1]);
-  // Steps at columns x % 8 == 0, where the arrays are 64-byte aligned: a
-  // partial first step from below x0, whole vectors, a partial last one. The
-  // row's prefix sums continue from run to run (carry), so the last step may
-  // write them past x1 too: the columns up to the next run read the carry,
-  // and the next run's first step keeps what lies before its x0.
-  int x = x0 & ~7;
-  int t = 0;
-  if (x < x0) {
-    const auto head = static_cast<__mmask8>(lanes(x1 - x) & ~lanes(x0 - x));
-    sweep_step<true, Checked>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, head,
-                     static_cast<__mmask8>(~lanes(x0 - x)), ip, iq, cp, cq);
-    x += 8;
+  const SweepPlan plan = plan_in;
+  for (int r = 0; r < plan.row_count; ++r) {
+    const SweepRow row = plan.rows[r];
+    const int y = row.y;
+    const __m512d yv = _mm512_set1_pd(y);
+    __m512d cp = _mm512_setzero_pd();
+    __m512d cq = _mm512_setzero_pd();
+    for (int i = row.run0; i < row.run1; ++i) {
+      const SweepRun run = plan.runs[i];
+      const int x0 = run.x0;
+      const int x1 = run.x1;
+      const double* cb = plan.cb + run.cb - x0;  // at column x: cb + x
+      ip[x0] = _mm512_cvtsd_f64(cp);
+      iq[x0] = _mm512_cvtsd_f64(cq);
+      // Steps at columns x % 8 == 0, where the arrays are 64-byte aligned: a
+      // partial first step from below x0, whole vectors, a partial last one.
+      // The row's prefix sums continue from run to run, so the last step may
+      // write them past x1 too: the columns up to the next run read the
+      // carry, and the next run's first step keeps what lies before its x0.
+      int x = x0 & ~7;
+      int step = run.step0;
+      if (x < x0) {
+        const auto head = static_cast<__mmask8>(lanes(x1 - x) & ~lanes(x0 - x));
+        sweep_step<true, Checked>(plan, exact, step++, n, base, basenb, cb + x, y, yv, x, head,
+                                  static_cast<__mmask8>(~lanes(x0 - x)), ip, iq, cp, cq);
+        x += 8;
+      }
+      for (; x + 8 <= x1; x += 8) {
+        sweep_step<false, Checked>(plan, exact, step++, n, base, basenb, cb + x, y, yv, x, 0xFF, 0xFF, ip, iq, cp,
+                                   cq);
+      }
+      if (x < x1) {
+        sweep_step<true, Checked>(plan, exact, step, n, base, basenb, cb + x, y, yv, x, lanes(x1 - x), 0xFF, ip,
+                                  iq, cp, cq);
+      }
+    }
+    for (int i = row.read0; i < row.read1; ++i) {
+      const SumRead e = plan.reads[i];
+      sum_n[e.slot] = ip[e.x1] - ip[e.x0];
+      sum_nb[e.slot] = iq[e.x1] - iq[e.x0];
+    }
   }
-  for (; x + 8 <= x1; x += 8) {
-    sweep_step<false, Checked>(change, exact, t++, n, base, basenb, cb + (x - x0), y, yv, x, 0xFF, 0xFF, ip, iq, cp, cq);
-  }
-  if (x < x1) {
-    sweep_step<true, Checked>(change, exact, t, n, base, basenb, cb + (x - x0), y, yv, x, lanes(x1 - x), 0xFF, ip, iq,
-                     cp, cq);
-  }
-  carry[0] = _mm512_cvtsd_f64(cp);
-  carry[1] = _mm512_cvtsd_f64(cq);
 }
 
-POMNET_AVX512 void sweep_run_avx512(const RunChange& change, const ExactN& exact, double* n, double* base,
-                                    double* basenb, const double* cb, int y, int x0, int x1, double* ip,
-                                    double* iq, double* carry) {
+POMNET_AVX512 void sweep_avx512(const SweepPlan& plan, const ExactN& exact, double* n, double* base,
+                                double* basenb, double* ip, double* iq, double* sum_n, double* sum_nb) {
   if (exact.at) {
-    sweep_run<true>(change, exact, n, base, basenb, cb, y, x0, x1, ip, iq, carry);
+    sweep_rows<true>(plan, exact, n, base, basenb, ip, iq, sum_n, sum_nb);
   } else {
-    sweep_run<false>(change, exact, n, base, basenb, cb, y, x0, x1, ip, iq, carry);
+    sweep_rows<false>(plan, exact, n, base, basenb, ip, iq, sum_n, sum_nb);
   }
 }
 
@@ -278,7 +291,7 @@ POMNET_AVX512 void exp_avx512(const double* v, double* out, int count) {
 }  // namespace
 
 const Kernels* simd_kernels() {
-  static const Kernels kernels{&sweep_run_avx512, &log_ratios_avx512, &cell_logs_avx512, &update_absence_avx512,
+  static const Kernels kernels{&sweep_avx512, &log_ratios_avx512, &cell_logs_avx512, &update_absence_avx512,
                                &exp_avx512};
   static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
                                 __builtin_cpu_supports("avx512vl");

@@ -7,32 +7,41 @@
 namespace pomnet::pom::detail {
 namespace {
 
-void sweep_run_scalar(const RunChange& change, const ExactN& exact, double* n, double* base, double* basenb,
-                      const double* cb, int y, int x0, int x1, double* ip, double* iq, double* carry) {
-  const double yd = y;
-  double sp = carry[0], sq = carry[1];
-  ip[x0] = sp;
-  iq[x0] = sq;
-  const int first = x0 & ~7;
-  for (int x = x0; x < x1; ++x) {
-    const int t = (x - first) / 8;
-    const int lane = (x - first) % 8;
-    const int s = change.step_base[t] + static_cast<int>((change.step_lanes[t] >> (8 * lane)) & 0xFF);
-    const double c = cb[x - x0];
-    const double p = base[x] + n[x] * yd;
-    const double q = basenb[x] + n[x] * c;
-    double m = n[x] * change.factor[s];
-    if (exact.at && !(n[x] >= kDeepN && m >= kDeepN)) m = exact.at(exact.ctx, x, y);
-    base[x] = p - m * yd;
-    basenb[x] = q - m * c;
-    n[x] = m;
-    sp += p;
-    sq += q;
-    ip[x + 1] = sp;
-    iq[x + 1] = sq;
+void sweep_scalar(const SweepPlan& plan, const ExactN& exact, double* n, double* base, double* basenb, double* ip,
+                  double* iq, double* sum_n, double* sum_nb) {
+  for (int r = 0; r < plan.row_count; ++r) {
+    const SweepRow& row = plan.rows[r];
+    const double yd = row.y;
+    double sp = 0, sq = 0;
+    for (int i = row.run0; i < row.run1; ++i) {
+      const SweepRun& run = plan.runs[i];
+      ip[run.x0] = sp;
+      iq[run.x0] = sq;
+      const int first = run.x0 & ~7;
+      for (int x = run.x0; x < run.x1; ++x) {
+        const int t = run.step0 + (x - first) / 8;
+        const int lane = (x - first) % 8;
+        const int s = plan.step_base[t] + static_cast<int>((plan.step_lanes[t] >> (8 * lane)) & 0xFF);
+        const double c = plan.cb[run.cb + x - run.x0];
+        const double p = base[x] + n[x] * yd;
+        const double q = basenb[x] + n[x] * c;
+        double m = n[x] * plan.factor[s];
+        if (exact.at && !(n[x] >= kDeepN && m >= kDeepN)) m = exact.at(exact.ctx, x, row.y);
+        base[x] = p - m * yd;
+        basenb[x] = q - m * c;
+        n[x] = m;
+        sp += p;
+        sq += q;
+        ip[x + 1] = sp;
+        iq[x + 1] = sq;
+      }
+    }
+    for (int i = row.read0; i < row.read1; ++i) {
+      const SumRead& e = plan.reads[i];
+      sum_n[e.slot] = ip[e.x1] - ip[e.x0];
+      sum_nb[e.slot] = iq[e.x1] - iq[e.x0];
+    }
   }
-  carry[0] = sp;
-  carry[1] = sq;
 }
 
 void log_ratios_scalar(int count, const double* sum_n, const double* sum_nb, const double* lambda, double A,
@@ -79,7 +88,7 @@ void exp_scalar(const double* v, double* out, int count) {
 }  // namespace
 
 const Kernels& scalar_kernels() {
-  static const Kernels kernels{&sweep_run_scalar, &log_ratios_scalar, &cell_logs_scalar, &update_absence_scalar,
+  static const Kernels kernels{&sweep_scalar, &log_ratios_scalar, &cell_logs_scalar, &update_absence_scalar,
                                &exp_scalar};
   return kernels;
 }

@@ -258,11 +258,11 @@ class FastSolver final : public Solver {
       for (int y = 0; y <= h; ++y) {
         const auto& ev = by_row[static_cast<std::size_t>(y)];
         if (ev.empty()) continue;
-        Row row;
+        detail::SweepRow row{};
         row.y = y;
-        row.ev0 = static_cast<int>(events.size());
+        row.read0 = static_cast<int>(events.size());  // one read per event
         events.insert(events.end(), ev.begin(), ev.end());
-        row.ev1 = static_cast<int>(events.size());
+        row.read1 = static_cast<int>(events.size());
         // The union of the event rectangles' columns, as maximal runs.
         std::fill(cover.begin(), cover.end(), 0);
         for (const Event& e : ev) {
@@ -274,7 +274,7 @@ class FastSolver final : public Solver {
         for (int x = 0; x < w; ++x) {
           const int before = depth;
           depth += cover[static_cast<std::size_t>(x)];
-          if (before == 0 && depth > 0) cam.runs.push_back(Run{x, w, 0, 0});
+          if (before == 0 && depth > 0) cam.runs.push_back(detail::SweepRun{x, w, 0, 0});
           if (before > 0 && depth == 0) cam.runs.back().x1 = x;
         }
         row.run1 = static_cast<int>(cam.runs.size());
@@ -282,7 +282,7 @@ class FastSolver final : public Solver {
         // columns and leaves at the other; between two consecutive distinct
         // break columns the change is one constant (a segment).
         const auto b0 = breaks.size();
-        for (int i = row.ev0; i < row.ev1; ++i) {
+        for (int i = row.read0; i < row.read1; ++i) {
           const Event& e = events[static_cast<std::size_t>(i)];
           // Opening: +log a on [x0, x1); closing: -log a.
           breaks.push_back(Break{e.x0, e.k, e.sign < 0});
@@ -290,7 +290,7 @@ class FastSolver final : public Solver {
         }
         std::stable_sort(breaks.begin() + static_cast<std::ptrdiff_t>(b0), breaks.end(),
                          [](const Break& a, const Break& b) { return a.x < b.x; });
-        row.seg0 = static_cast<int>(segs.size());
+        const auto row_seg0 = segs.size();
         for (auto b = b0; b < breaks.size();) {
           const int x = breaks[b].x;
           while (b < breaks.size() && breaks[b].x == x) ++b;
@@ -301,14 +301,14 @@ class FastSolver final : public Solver {
           cam.break_seg.resize(b, b < breaks.size() ? static_cast<int>(segs.size()) - 1 : -1);
         }
         for (int i = row.run0; i < row.run1; ++i) {
-          Run& run = cam.runs[static_cast<std::size_t>(i)];
+          detail::SweepRun& run = cam.runs[static_cast<std::size_t>(i)];
           cb_size += ((run.x0 - cb_size) % 8 + 8) % 8;  // cb[x - x0] aligned as the columns are
           run.cb = cb_size;
           cb_size += run.x1 - run.x0;
           // Each vector step's segments (a run lies inside its row's
           // segments, and 8 columns span at most 8 of them).
           run.step0 = static_cast<int>(cam.step_base.size());
-          auto sg = static_cast<std::size_t>(row.seg0);
+          auto sg = row_seg0;
           for (int xa = run.x0 & ~7; xa < run.x1; xa += 8) {
             std::array<int, 8> lane_seg{};
             for (int lane = 0; lane < 8; ++lane) {
@@ -335,7 +335,9 @@ class FastSolver final : public Solver {
       cam.ip.assign(cols, 0.0, 1);
       cam.iq.assign(cols, 0.0, 1);
       // What the iterations read of the events, breaks and segments.
-      for (const Event& e : events) cam.reads.push_back(SumRead{e.sign > 0 ? e.k : g_cells_int + e.k, e.x0, e.x1});
+      for (const Event& e : events) {
+        cam.reads.push_back(detail::SumRead{e.sign > 0 ? e.k : g_cells_int + e.k, e.x0, e.x1});
+      }
       for (const Break& b : breaks) cam.break_log.push_back(b.adds ? b.k : g_cells_int + b.k);
       cam.segments = static_cast<int>(segs.size());
       // kChains parts of whole rows, about equal in breaks.
@@ -345,8 +347,8 @@ class FastSolver final : public Solver {
       for (std::size_t part = 1; part < kChains; ++part) {
         const auto goal = static_cast<int>(breaks.size() * part / kChains);
         parts[part] = parts[part - 1];
-        for (const Row& row : cam.rows) {
-          if (2 * row.ev0 <= goal) parts[part] = std::max(parts[part], 2 * row.ev0);
+        for (const detail::SweepRow& row : cam.rows) {
+          if (2 * row.read0 <= goal) parts[part] = std::max(parts[part], 2 * row.read0);
         }
       }
       cam.break_parts_common = static_cast<int>(breaks.size());
@@ -386,11 +388,6 @@ class FastSolver final : public Solver {
     int x0, x1;  // columns [xmin, xmax + 1)
     int sign;    // -1 opening (ymin == y), +1 closing (ymax + 1 == y)
   };
-  struct Run {
-    int x0, x1;  // columns [x0, x1)
-    int cb;      // offset of its view prefixes in Camera::cb
-    int step0;   // its first vector step in Camera::step_base, step_lanes
-  };
   struct Break {
     int x;      // column where ...
     int k;      // ... cell k's log a ...
@@ -405,23 +402,11 @@ class FastSolver final : public Solver {
     int ymin, ymax;  // rows, inclusive
     int k;           // cell
   };
-  // An event's reads of the row's prefix sums: its columns [x0, x1), and
-  // where its sums go in Camera::sum_n, sum_nb.
-  struct SumRead {
-    int slot;
-    int x0, x1;
-  };
-  struct Row {
-    int y = 0;
-    int ev0 = 0, ev1 = 0;    // events (and reads)
-    int run0 = 0, run1 = 0;  // runs
-    int seg0 = 0;            // its first segment
-  };
   struct Camera {
     std::vector<int> cells;     // visible cells
-    std::vector<SumRead> reads;  // per event, by row
-    std::vector<Run> runs;       // by row
-    std::vector<Row> rows;       // rows with events, in order
+    std::vector<detail::SumRead> reads;  // per event, by row
+    std::vector<detail::SweepRun> runs;  // by row
+    std::vector<detail::SweepRow> rows;  // rows with events, in order
     // Per break (by row, by column): its entry in signed_log_a_ and
     // signed_factor_ (k where a_k enters N, nb_cells + k where it leaves),
     // and the segment whose change of N is its row's running fold of breaks
@@ -432,7 +417,7 @@ class FastSolver final : public Solver {
     int segments = 0;
     std::vector<int> break_parts;  // the breaks' kChains parts, and their ...
     int break_parts_common = 0;    // ... shortest length
-    std::vector<int> step_base;               // per vector step of the runs: see detail::RunChange
+    std::vector<int> step_base;               // per vector step of the runs: see detail::SweepPlan
     std::vector<std::uint64_t> step_lanes;
     detail::ColumnBuffer seg_factor;          // per iteration: each segment's change of log N, then its exp
     std::vector<int> column_start;            // column x's rectangles: column_rects[column_start[x] ...
@@ -459,9 +444,9 @@ class FastSolver final : public Solver {
     std::size_t next = 0;
     for (int y = 0; y <= h; ++y) {
       if (next < cam.rows.size() && cam.rows[next].y == y) {
-        const Row& row = cam.rows[next++];
+        const detail::SweepRow& row = cam.rows[next++];
         for (int i = row.run0; i < row.run1; ++i) {
-          const Run& run = cam.runs[static_cast<std::size_t>(i)];
+          const detail::SweepRun& run = cam.runs[static_cast<std::size_t>(i)];
           std::copy(colsum + run.x0, colsum + run.x1, cam.cb.data() + run.cb);
         }
       }
@@ -496,14 +481,9 @@ class FastSolver final : public Solver {
     double* n = cam.n.data();
     double* base = cam.base.data();
     double* basenb = cam.basenb.data();
-    double* ip = cam.ip.data();
-    double* iq = cam.iq.data();
     cam.n.fill(1.0);
     cam.base.fill(0.0);
     cam.basenb.fill(0.0);
-    const SumRead* reads = cam.reads.data();
-    const Run* runs = cam.runs.data();
-    const double* cb = cam.cb.data();
     double* sum_n = cam.sum_n.data();
     double* sum_nb = cam.sum_nb.data();
     const double* log_a = signed_log_a_.data();
@@ -520,24 +500,15 @@ class FastSolver final : public Solver {
     const ExactContext exact_context{&cam, log_a};
     const detail::ExactN exact =
         shallow_ ? detail::ExactN{nullptr, nullptr} : detail::ExactN{&exact_n, &exact_context};
-    for (const Row& row : cam.rows) {
-      // The row's rectangles enter (opening) or leave (closing) N, the
-      // columns follow, and P_y, Q_y are summed along the row's runs ...
-      double carry[2] = {0, 0};
-      for (int i = row.run0; i < row.run1; ++i) {
-        const Run& run = runs[i];
-        const detail::RunChange change{cam.seg_factor.data(), cam.step_base.data() + run.step0,
-                                       cam.step_lanes.data() + run.step0};
-        kern.sweep_run(change, exact, n, base, basenb, cb + run.cb, row.y, run.x0, run.x1, ip, iq, carry);
-      }
-      // ... and each rectangle reads its sums over its columns in O(1), of
-      // P_{ymax+1} when it closes and of P_{ymin} when it opens.
-      for (int i = row.ev0; i < row.ev1; ++i) {
-        const SumRead& e = reads[i];
-        sum_n[e.slot] = ip[e.x1] - ip[e.x0];
-        sum_nb[e.slot] = iq[e.x1] - iq[e.x0];
-      }
-    }
+    // At each event row the row's rectangles enter (opening) or leave
+    // (closing) N, the columns follow, and P_y, Q_y are summed along the
+    // row's runs; then each rectangle reads its sums over its columns in
+    // O(1), of P_{ymax+1} when it closes and of P_{ymin} when it opens.
+    const detail::SweepPlan plan{cam.rows.data(),       static_cast<int>(cam.rows.size()),
+                                 cam.runs.data(),       cam.reads.data(),
+                                 cam.step_base.data(),  cam.step_lanes.data(),
+                                 cam.seg_factor.data(), cam.cb.data()};
+    kern.sweep(plan, exact, n, base, basenb, cam.ip.data(), cam.iq.data(), sum_n, sum_nb);
     // Whole-image sums: the column prefixes at y = H.
     const double hh = h;
     const double* cbl = cam.cb_last.data();
