@@ -247,6 +247,7 @@ class FastSolver final : public Solver {
       std::vector<Event> events;  // by row
       std::vector<Break> breaks;  // by row, sorted by column
       std::vector<Seg> segs;      // by row
+      std::vector<int> break_seg;  // per break: see BreakRef (-1: the spare)
       for (int k = 0; k < geometry_.nb_cells; ++k) {
         const PomRect& r = rects[static_cast<std::size_t>(k)];
         if (!r.visible()) continue;
@@ -298,7 +299,7 @@ class FastSolver final : public Solver {
           // The running sum after the breaks at x is the change of log N
           // of the segment starting at x (at the row's last column there
           // is none: they write the spare slot, set below).
-          cam.break_seg.resize(b, b < breaks.size() ? static_cast<int>(segs.size()) - 1 : -1);
+          break_seg.resize(b, b < breaks.size() ? static_cast<int>(segs.size()) - 1 : -1);
         }
         for (int i = row.run0; i < row.run1; ++i) {
           detail::SweepRun& run = cam.runs[static_cast<std::size_t>(i)];
@@ -338,7 +339,6 @@ class FastSolver final : public Solver {
       for (const Event& e : events) {
         cam.reads.push_back(detail::SumRead{e.sign > 0 ? e.k : g_cells_int + e.k, e.x0, e.x1});
       }
-      for (const Break& b : breaks) cam.break_log.push_back(b.adds ? b.k : g_cells_int + b.k);
       cam.segments = static_cast<int>(segs.size());
       // kChains parts of whole rows, about equal in breaks.
       auto& parts = cam.break_parts;
@@ -355,8 +355,9 @@ class FastSolver final : public Solver {
       for (std::size_t part = 0; part < kChains; ++part) {
         cam.break_parts_common = std::min(cam.break_parts_common, parts[part + 1] - parts[part]);
       }
-      for (int& slot : cam.break_seg) {
-        if (slot < 0) slot = static_cast<int>(segs.size());  // the spare
+      for (std::size_t b = 0; b < breaks.size(); ++b) {
+        const int seg = break_seg[b] >= 0 ? break_seg[b] : static_cast<int>(segs.size());  // or the spare
+        cam.breaks.push_back(BreakRef{breaks[b].adds ? breaks[b].k : g_cells_int + breaks[b].k, seg});
       }
       cam.seg_factor.assign(segs.size() + 16, 0.0);  // a step reads 16 from its base (and one spare)
       // For the exact N where products of factors underflow: the
@@ -398,6 +399,15 @@ class FastSolver final : public Solver {
   struct Seg {
     int x0, x1;
   };
+  // What the iterations read of a break: its entry in signed_log_a_ and
+  // signed_factor_ (k where a_k enters N, nb_cells + k where it leaves), and
+  // the segment whose change of N is its row's running fold of breaks once
+  // the break's column is passed (segments.size() for a row's last column:
+  // a spare).
+  struct BreakRef {
+    int value;
+    int seg;
+  };
   struct ColumnRect {
     int ymin, ymax;  // rows, inclusive
     int k;           // cell
@@ -407,13 +417,7 @@ class FastSolver final : public Solver {
     std::vector<detail::SumRead> reads;  // per event, by row
     std::vector<detail::SweepRun> runs;  // by row
     std::vector<detail::SweepRow> rows;  // rows with events, in order
-    // Per break (by row, by column): its entry in signed_log_a_ and
-    // signed_factor_ (k where a_k enters N, nb_cells + k where it leaves),
-    // and the segment whose change of N is its row's running fold of breaks
-    // once the break's column is passed (segments.size() for a row's last
-    // column: a spare).
-    std::vector<int> break_log;
-    std::vector<int> break_seg;
+    std::vector<BreakRef> breaks;  // by row, by column
     int segments = 0;
     std::vector<int> break_parts;  // the breaks' kChains parts, and their ...
     int break_parts_common = 0;    // ... shortest length
@@ -524,7 +528,7 @@ class FastSolver final : public Solver {
     kern.log_ratios(geometry_.nb_cells, sum_n, sum_nb, lambda_.data(), area, diff, inv_2s2, ratio.data());
   }
 
-  // Every break folds its cell's value (of `values`, at break_log) into the
+  // Every break folds its cell's value (of `values`, at BreakRef::value) into the
   // running value and stores it at its segment; the last one at a column
   // wins: no branch on where a segment's breaks end (it mispredicts at most
   // segments; ~7 % of a 320x240 solve). A row's breaks cancel (each event's
@@ -532,8 +536,7 @@ class FastSolver final : public Solver {
   // kChains parts of whole rows at once, which do not wait on each other.
   template <typename Fold>
   static void segment_factors(Camera& cam, const double* values, double identity, Fold fold) {
-    const int* break_log = cam.break_log.data();
-    const int* break_seg = cam.break_seg.data();
+    const BreakRef* breaks = cam.breaks.data();
     double* sd = cam.seg_factor.data();
     const auto& part = cam.break_parts;  // kChains + 1 bounds
     const int common = cam.break_parts_common;
@@ -542,14 +545,14 @@ class FastSolver final : public Solver {
     for (int j = 0; j < common; ++j) {
       for (int c = 0; c < kChains; ++c) {
         const int b = part[c] + j;
-        fold(v[c], values[break_log[b]]);
-        sd[break_seg[b]] = v[c];
+        fold(v[c], values[breaks[b].value]);
+        sd[breaks[b].seg] = v[c];
       }
     }
     for (int c = 0; c < kChains; ++c) {
       for (int b = part[c] + common; b < part[c + 1]; ++b) {
-        fold(v[c], values[break_log[b]]);
-        sd[break_seg[b]] = v[c];
+        fold(v[c], values[breaks[b].value]);
+        sd[breaks[b].seg] = v[c];
       }
     }
   }
