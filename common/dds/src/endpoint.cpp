@@ -8,10 +8,10 @@ namespace pomnet::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-void MatchState::add(int delta) {
+void MatchState::set(int current) {
   {
     std::lock_guard lock(mutex_);
-    count_.fetch_add(delta);
+    count_.store(current);
   }
   cv_.notify_all();
 }
@@ -65,7 +65,7 @@ bool WriterBase::write_raw(void* sample, std::uint32_t size) {
 }
 
 void WriterBase::on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& info) {
-  match_.add(info.current_count_change);
+  match_.set(info.current_count);
 }
 
 ReaderBase::ReaderBase(Participant& participant, fdds::Topic& topic, const ReaderOptions& options,
@@ -92,7 +92,9 @@ void ReaderBase::attach() {
   fdds::StatusMask mask = fdds::StatusMask::data_available();
   mask << fdds::StatusMask::subscription_matched() << fdds::StatusMask::sample_lost();
   reader_->set_listener(this, mask);
-  // Samples that arrived before the listener was set.
+  // Writers matched and samples that arrived before the listener was set.
+  fdds::SubscriptionMatchedStatus matched;
+  if (reader_->get_subscription_matched_status(matched) == ReturnCode_t::RETCODE_OK) match_.set(matched.current_count);
   on_data_available(reader_);
 }
 
@@ -131,7 +133,7 @@ void ReaderBase::on_data_available(fdds::DataReader* reader) {
 }
 
 void ReaderBase::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& info) {
-  match_.add(info.current_count_change);
+  match_.set(info.current_count);
 }
 
 void ReaderBase::on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) {

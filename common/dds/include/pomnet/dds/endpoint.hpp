@@ -53,7 +53,7 @@ struct ReaderOptions {
 // Waits until a predicate on counters holds; shared by writer and reader.
 class MatchState {
  public:
-  void add(int delta);
+  void set(int current);  // the number matched now
   int count() const { return count_.load(); }
   bool wait_for(int n, std::chrono::milliseconds timeout);
   void notify();
