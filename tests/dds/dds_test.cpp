@@ -206,6 +206,23 @@ TEST(Partition, RoomsAreIsolated) {
   for (const auto& r : seen_a) EXPECT_EQ(r, a);
 }
 
+// A reader created where the writer is known already matches it inside its
+// creation, before its listener is set; it still counts that writer.
+TEST(Matching, ReaderCountsWritersKnownBeforeItExisted) {
+  const std::string room = unique_room("late-reader");
+  Participant pub(loopback_options("pub"));
+  Participant sub(loopback_options("sub"));
+  Writer<pomnet::UwbReading> writer(pub, {.partitions = {partition_for_room(room)}, .qos = std::nullopt});
+  Reader<pomnet::UwbReading> first(sub, {.partitions = partitions_for_rooms({room}), .qos = std::nullopt},
+                                   [](const pomnet::UwbReading&) {});
+  ASSERT_TRUE(writer.wait_for_matched(1, 10s));  // sub knows the writer now
+  Reader<pomnet::UwbReading> late(sub, {.partitions = partitions_for_rooms({room}), .qos = std::nullopt},
+                                  [](const pomnet::UwbReading&) {});
+  EXPECT_TRUE(late.wait_for_matched(1, 5s));
+  EXPECT_EQ(late.matched(), 1);
+  EXPECT_TRUE(writer.wait_for_matched(2, 5s));
+}
+
 // The profile file takes effect: the participant gets the profile's name and
 // a named non-default profile is found.
 TEST(Profile, FileAndNamedProfileTakeEffect) {
