@@ -75,8 +75,10 @@ ReaderBase::ReaderBase(Participant& participant, fdds::Topic& topic, const Reade
   set_partitions(sqos, options.partitions);
   subscriber_ = participant_.get().create_subscriber(sqos);
   if (subscriber_ == nullptr) throw std::runtime_error("could not create a DDS subscriber");
-  // The listener is attached by the derived class once its callback exists.
-  reader_ = subscriber_->create_datareader(&topic, qos, nullptr, fdds::StatusMask::none());
+  // Matches are counted from the start (a writer this participant knows
+  // already is matched inside create_datareader); samples are taken once the
+  // derived class's callback exists (attach).
+  reader_ = subscriber_->create_datareader(&topic, qos, this, fdds::StatusMask::subscription_matched());
   if (reader_ == nullptr) {
     participant_.get().delete_subscriber(subscriber_);
     throw std::runtime_error("could not create a DDS reader on " + topic.get_name());
@@ -92,9 +94,7 @@ void ReaderBase::attach() {
   fdds::StatusMask mask = fdds::StatusMask::data_available();
   mask << fdds::StatusMask::subscription_matched() << fdds::StatusMask::sample_lost();
   reader_->set_listener(this, mask);
-  // Writers matched and samples that arrived before the listener was set.
-  fdds::SubscriptionMatchedStatus matched;
-  if (reader_->get_subscription_matched_status(matched) == ReturnCode_t::RETCODE_OK) match_.set(matched.current_count);
+  // Samples that arrived before.
   on_data_available(reader_);
 }
 
