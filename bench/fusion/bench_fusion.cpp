@@ -9,7 +9,7 @@
 // rooms, each on its own thread; a reader takes the Detections.
 //
 //   bench_fusion [--rooms N] [--view WxH] [--seconds S] [--missing-camera]
-//                [--keep-sets N] [--profile FILE] [--domain N]
+//                [--max-wait-ms N] [--profile FILE] [--domain N]
 // A room is "sustained" when it published >= 95 % of the frame sets sent
 // with no set skipped for being behind. "solve" is the median CPU time of
 // the solver per set (last ten seconds), "iter" the last set's iterations.
@@ -45,7 +45,7 @@ struct Args {
   int view_w = 320, view_h = 240;
   double seconds = 10;
   bool missing_camera = false;
-  std::size_t keep_sets = fusion::ServerOptions{}.keep_sets;
+  std::chrono::milliseconds max_wait = fusion::ServerOptions{}.max_wait;
   std::string profile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
   int domain = 88;
 };
@@ -67,11 +67,11 @@ int bench_main(int argc, char** argv) {
     else if (arg == "--view") std::sscanf(next().c_str(), "%dx%d", &a.view_w, &a.view_h);
     else if (arg == "--seconds") a.seconds = std::atof(next().c_str());
     else if (arg == "--missing-camera") a.missing_camera = true;
-    else if (arg == "--keep-sets") a.keep_sets = static_cast<std::size_t>(std::max(1, std::atoi(next().c_str())));
+    else if (arg == "--max-wait-ms") a.max_wait = std::chrono::milliseconds(std::max(0, std::atoi(next().c_str())));
     else if (arg == "--profile") a.profile = next();
     else if (arg == "--domain") a.domain = std::atoi(next().c_str());
     else {
-      std::fprintf(stderr, "usage: bench_fusion [--rooms N] [--view WxH] [--seconds S] [--missing-camera] [--keep-sets N] [--profile F] [--domain N]\n");
+      std::fprintf(stderr, "usage: bench_fusion [--rooms N] [--view WxH] [--seconds S] [--missing-camera] [--max-wait-ms N] [--profile F] [--domain N]\n");
       return 2;
     }
   }
@@ -102,7 +102,7 @@ int bench_main(int argc, char** argv) {
   dds::Participant server_side({.domain_id = a.domain, .profile_file = a.profile, .profile_name = {}, .name = "bench-server"});
   dds::Participant edge_side({.domain_id = a.domain, .profile_file = a.profile, .profile_name = {}, .name = "bench-edges"});
   fusion::ServerOptions options;
-  options.keep_sets = a.keep_sets;
+  options.max_wait = a.max_wait;
   fusion::FusionServer server(server_side, rooms, options);
   server.start();
 

@@ -45,11 +45,11 @@ Rooms and solver:
                         live server with the highest strength per room: run a
                         standby for the same rooms with a lower value (e.g. 50);
                         it takes over within ~1 s of the primary's death
-  --keep-sets N         when solving falls behind, solve at most the N newest ready
-                        sets per room and skip older ones, counted as
-                        sets_skipped_behind (default 1: the lowest latency; more
-                        loses fewer sets to a short stall, but keeps an
-                        overloaded server N sets late)
+  --max-wait-ms N        a ready set that waited longer than N ms for its room's
+                        solver while a newer one is ready is skipped, counted
+                        as sets_skipped_behind (default 40, one frame period:
+                        the lowest latency an overloaded server keeps; sets
+                        that arrive late together did not wait and are solved)
   --duration S          stop by itself after S seconds (default: run until SIGINT/SIGTERM)
 
 DDS:
@@ -137,10 +137,10 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       const auto n = whole_number(value, 0, 2147483647);
       if (!n) return usage_error("--ownership-strength needs a whole number >= 0, not '" + value + "'");
       a.server.ownership_strength = static_cast<std::uint32_t>(*n);
-    } else if (arg == "--keep-sets") {
-      const auto n = whole_number(value, 1, 1000);
-      if (!n) return usage_error("--keep-sets needs a whole number from 1 to 1000, not '" + value + "'");
-      a.server.keep_sets = static_cast<std::size_t>(*n);
+    } else if (arg == "--max-wait-ms") {
+      const auto n = whole_number(value, 0, 60000);
+      if (!n) return usage_error("--max-wait-ms needs a whole number from 0 to 60000, not '" + value + "'");
+      a.server.max_wait = std::chrono::milliseconds(*n);
     } else if (arg == "--node-name") {
       a.server.node_prefix = value;
     } else if (arg == "--duration") {

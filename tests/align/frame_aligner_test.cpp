@@ -154,6 +154,23 @@ TEST(FrameAligner, TooManyPendingSetsFlushTheOldest) {
   EXPECT_EQ(sets[0].time_ns, ms(1000));
 }
 
+// Each set leaves with the time it became ready: its last frame's arrival
+// when complete, when its missing cameras moved past it, or its deadline.
+TEST(FrameAligner, SetsLeaveWithTheTimeTheyBecameReady) {
+  Aligner a(three_cameras());
+  for (const char* c : {"c0", "c1", "c2"}) a.offer(c, ms(1000), ms(1005), 0);
+  a.offer("c0", ms(1100), ms(1103), 1);  // lacks c2 ...
+  a.offer("c1", ms(1100), ms(1104), 1);
+  a.offer("c2", ms(1170), ms(1180), 2);  // ... which moves past it before its deadline
+  auto sets = a.poll(ms(1215));
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0].ready_ns, ms(1005));
+  EXPECT_EQ(sets[1].ready_ns, ms(1180));
+  sets = a.poll(ms(1400));  // c2's set of 1170 alone, past its deadline
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].ready_ns, ms(1280));
+}
+
 TEST(FrameAligner, FlushReturnsEverythingInOrder) {
   Aligner a(three_cameras());
   a.offer("c0", ms(1080), ms(1000), 0);

@@ -184,7 +184,7 @@ TEST(FusionServerArguments, UnknownOptionIsAUsageError) {
 
 TEST(FusionServerArguments, WholeNumbersOutsideTheirRangeAreUsageErrorsNamingTheOption) {
   const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
-      {"--keep-sets", {"0", "many", "1001"}},
+      {"--max-wait-ms", {"-1", "many", "60001"}},
       {"--threads", {"0", "2x", "257"}},
       {"--ownership-strength", {"-1", "strong"}}};
   for (const auto& [option, values] : cases) {

@@ -167,16 +167,42 @@ TEST_F(RoomFusionTest, UwbOutsideTheRoomOrInvalidIsNotUsed) {
   EXPECT_TRUE(fusion_->add_uwb({"7", {}, ms(1000), 4.3, -0.3, 1.0, 0.2}));  // inside the margin
 }
 
-TEST_F(RoomFusionTest, ABehindCallerSolvesOnlyTheNewestSet) {
+// Sets that waited longer than max_wait for a caller that was busy are
+// skipped, but never the newest.
+TEST_F(RoomFusionTest, ABehindCallerSkipsTheSetsThatWaitedTooLong) {
   Feeder feed{*fusion_, {}};
-  for (int f = 0; f < 3; ++f) {
+  for (int f = 0; f < 3; ++f) {  // ready at 1002, 1042, 1082
     feed.send("a", ms(1000 + 40 * f), ideal_mask(room_, 0, {{1.6, 2.4}}));
     feed.send("b", ms(1000 + 40 * f), ideal_mask(room_, 1, {{1.6, 2.4}}));
   }
-  const auto sets = fusion_->poll(ms(1100), 1);
+  const auto sets = fusion_->poll(ms(1100), ms(40));  // waited 98, 58 and 18 ms
   ASSERT_EQ(sets.size(), 1u);
   EXPECT_EQ(sets[0].set_time_ns, ms(1080));
   EXPECT_EQ(status_.counter_value("sets_skipped_behind"), 2u);
+}
+
+// Sets that arrive late together (a stalled network, not a busy solver)
+// have not waited: all of them are solved.
+TEST_F(RoomFusionTest, SetsArrivingTogetherLateAreAllSolved) {
+  std::vector<std::vector<std::uint8_t>> keep;
+  auto send = [&](const std::string& camera, TimeNs capture, TimeNs arrival, const std::vector<std::uint8_t>& mask) {
+    keep.push_back(rle::encode_mask(mask.data(), 160, 120, 160));
+    SilhouetteIn s;
+    s.camera = camera;
+    s.capture_ns = capture;
+    s.width = 160;
+    s.height = 120;
+    s.mask = keep.back();
+    return fusion_->add_silhouette(s, arrival);
+  };
+  for (int f = 0; f < 3; ++f) {  // captured 1000, 1040, 1080; all arrive at 1150
+    ASSERT_TRUE(send("a", ms(1000 + 40 * f), ms(1150), ideal_mask(room_, 0, {{1.6, 2.4}})));
+    ASSERT_TRUE(send("b", ms(1000 + 40 * f), ms(1150), ideal_mask(room_, 1, {{1.6, 2.4}})));
+  }
+  const auto sets = fusion_->poll(ms(1152), ms(40));
+  ASSERT_EQ(sets.size(), 3u);
+  EXPECT_EQ(sets[0].set_time_ns, ms(1000));
+  EXPECT_EQ(status_.counter_value("sets_skipped_behind"), 0u);
 }
 
 TEST_F(RoomFusionTest, FusionOffIgnoresTags) {

@@ -161,9 +161,10 @@ bool RoomFusion::add_uwb(align::TagReading r) {
   return true;
 }
 
-std::vector<SetResult> RoomFusion::poll(TimeNs now_ns, std::size_t keep_newest) {
+std::vector<SetResult> RoomFusion::poll(TimeNs now_ns, TimeNs max_wait_ns) {
   auto ready = aligner_.poll(now_ns);
-  const std::size_t skip = ready.size() > keep_newest ? ready.size() - keep_newest : 0;
+  std::size_t skip = 0;  // the older sets that waited too long; never the newest
+  while (skip + 1 < ready.size() && now_ns - ready[skip].ready_ns > max_wait_ns) ++skip;
   if (skip > 0) status_.counter("sets_skipped_behind").inc(skip);
   std::vector<SetResult> results;
   for (std::size_t i = skip; i < ready.size(); ++i) results.push_back(solve(ready[i]));

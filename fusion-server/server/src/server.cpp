@@ -51,7 +51,11 @@ class RecentSamples {
 
 class FusionServer::Room {
  public:
-  using Input = std::variant<pomnet::Silhouette, pomnet::UwbReading>;
+  using Sample = std::variant<pomnet::Silhouette, pomnet::UwbReading>;
+  struct Input {
+    Sample sample;
+    TimeNs arrival_ns;  // when the DDS listener handed it over
+  };
 
   Room(dds::Participant& participant, const config::Room& room, const ServerOptions& options,
        Clock& clock)
@@ -102,7 +106,8 @@ class FusionServer::Room {
   }
 
   // From a DDS listener thread: copy into the queue and wake the worker.
-  void push(Input input) {
+  void push(Sample sample) {
+    Input input{std::move(sample), clock_.now_ns()};
     {
       std::lock_guard lock(mutex_);
       if (queue_.size() >= options_.queue_limit) {
@@ -146,7 +151,8 @@ class FusionServer::Room {
       const TimeNs now = clock_.now_ns();
       // Live: when solving falls behind, the newest sets win (older ones are
       // skipped and counted) so that latency stays bounded.
-      for (auto& result : fusion_->poll(now, options_.keep_sets)) publish(result);
+      const TimeNs max_wait = std::chrono::nanoseconds(options_.max_wait).count();
+      for (auto& result : fusion_->poll(now, max_wait)) publish(result);
       report_silence(now);
       if (stopping) break;
     }
@@ -154,15 +160,14 @@ class FusionServer::Room {
   }
 
   void feed(const Input& input) {
-    const TimeNs now = clock_.now_ns();
-    if (const auto* s = std::get_if<pomnet::Silhouette>(&input)) {
-      if (fusion_->add_silhouette(from_idl(*s), now)) {
+    if (const auto* s = std::get_if<pomnet::Silhouette>(&input.sample)) {
+      if (fusion_->add_silhouette(from_idl(*s), input.arrival_ns)) {
         const auto& cams = fusion_->cameras();
         const auto it = std::find(cams.begin(), cams.end(), s->camera());
-        last_arrival_[static_cast<std::size_t>(it - cams.begin())] = now;
+        last_arrival_[static_cast<std::size_t>(it - cams.begin())] = input.arrival_ns;
       }
     } else {
-      fusion_->add_uwb(from_idl(std::get<pomnet::UwbReading>(input)));
+      fusion_->add_uwb(from_idl(std::get<pomnet::UwbReading>(input.sample)));
     }
   }
 

@@ -12,9 +12,10 @@
 //     frame newer than the set (cameras deliver in capture order), or
 //   - the deadline has passed since its first frame arrived, or
 //   - more than max_pending sets wait (the oldest goes).
-// Ready sets leave in time order. Frames that cannot be used are dropped with
-// a reason: unknown camera, duplicate, late (its set has already left), out of
-// order (older than the camera's last frame). Clock skew between camera boxes
+// Ready sets leave in time order, each with the time it became ready (how
+// long it then waited is the caller's lag). Frames that cannot be used are
+// dropped with a reason: unknown camera, duplicate, late (its set has already
+// left), out of order (older than the camera's last frame). Clock skew between camera boxes
 // within the tolerance is absorbed because matching is by capture time only.
 //
 // Pure: time is a parameter (arrival time, poll time), nothing sleeps.
@@ -57,6 +58,8 @@ template <typename Frame>
 struct FrameSet {
   TimeNs time_ns = 0;            // mean capture time of the frames in the set
   TimeNs first_arrival_ns = 0;   // when the set's first frame arrived
+  TimeNs last_arrival_ns = 0;    // when its latest frame arrived
+  TimeNs ready_ns = 0;           // when it became ready (set as it leaves poll)
   TimeNs earliest_capture_ns = 0;  // oldest capture time in the set
   TimeNs latest_capture_ns = 0;    // newest capture time in the set
   std::vector<std::optional<Frame>> frames;  // one slot per expected camera
@@ -88,7 +91,9 @@ template <typename Frame>
 class FrameAligner {
  public:
   explicit FrameAligner(AlignerOptions options)
-      : options_(std::move(options)), last_capture_(options_.cameras.size()) {}
+      : options_(std::move(options)),
+        last_capture_(options_.cameras.size()),
+        last_arrival_(options_.cameras.size(), 0) {}
 
   const AlignerOptions& options() const { return options_; }
 
@@ -111,16 +116,21 @@ class FrameAligner {
     if (set == pending_.end()) set = open_set(capture_ns, arrival_ns);
     set->frames[*index] = std::move(frame);
     set->add_capture(capture_ns);
+    set->last_arrival_ns = std::max(set->last_arrival_ns, arrival_ns);
     last_capture_[*index] = capture_ns;
+    last_arrival_[*index] = arrival_ns;
     return Admission::accepted;
   }
 
   // The sets ready at `now_ns`, oldest first.
   std::vector<FrameSet<Frame>> poll(TimeNs now_ns) {
     std::vector<FrameSet<Frame>> ready;
-    while (!pending_.empty() && is_ready(pending_.front(), now_ns)) {
+    while (!pending_.empty()) {
+      const auto since = ready_since(pending_.front(), now_ns);
+      if (!since) break;
       last_emitted_ = pending_.front().time_ns;
       ready.push_back(std::move(pending_.front()));
+      ready.back().ready_ns = *since;
       pending_.pop_front();
     }
     return ready;
@@ -130,6 +140,7 @@ class FrameAligner {
   std::vector<FrameSet<Frame>> flush() {
     std::vector<FrameSet<Frame>> all(std::make_move_iterator(pending_.begin()),
                                      std::make_move_iterator(pending_.end()));
+    for (auto& set : all) set.ready_ns = set.last_arrival_ns;
     if (!all.empty()) last_emitted_ = all.back().time_ns;
     pending_.clear();
     return all;
@@ -167,27 +178,39 @@ class FrameAligner {
     FrameSet<Frame> set;
     set.time_ns = capture_ns;
     set.first_arrival_ns = arrival_ns;
+    set.last_arrival_ns = arrival_ns;
     set.frames.resize(options_.cameras.size());
     auto pos = std::upper_bound(pending_.begin(), pending_.end(), capture_ns,
                                 [](TimeNs t, const FrameSet<Frame>& s) { return t < s.time_ns; });
     return pending_.insert(pos, std::move(set));
   }
 
-  bool is_ready(const FrameSet<Frame>& set, TimeNs now_ns) const {
-    if (set.complete()) return true;
-    if (now_ns >= set.first_arrival_ns + options_.deadline_ns) return true;
-    if (pending_.size() > options_.max_pending) return true;
-    for (std::size_t i = 0; i < set.frames.size(); ++i) {
+  // When the set became ready, if it is at now_ns: the earliest moment one
+  // of the conditions above held (for a set whose missing cameras moved past
+  // it, the arrival of their latest frames: at most later than the moment).
+  std::optional<TimeNs> ready_since(const FrameSet<Frame>& set, TimeNs now_ns) const {
+    if (set.complete()) return std::min(set.last_arrival_ns, now_ns);
+    std::optional<TimeNs> since;
+    auto held_from = [&](TimeNs t) { since = std::min(since.value_or(t), std::min(t, now_ns)); };
+    const TimeNs deadline = set.first_arrival_ns + options_.deadline_ns;
+    if (now_ns >= deadline) held_from(deadline);
+    if (pending_.size() > options_.max_pending) held_from(now_ns);
+    bool moved_past = true;
+    TimeNs moved_at = set.last_arrival_ns;
+    for (std::size_t i = 0; i < set.frames.size() && moved_past; ++i) {
       if (set.frames[i]) continue;
       const auto& last = last_capture_[i];
-      if (!last || *last <= set.time_ns + options_.tolerance_ns) return false;
+      moved_past = last && *last > set.time_ns + options_.tolerance_ns;
+      if (moved_past) moved_at = std::max(moved_at, last_arrival_[i]);
     }
-    return true;  // every missing camera has moved past this set
+    if (moved_past) held_from(moved_at);
+    return since;
   }
 
   AlignerOptions options_;
   Sets pending_;
   std::vector<std::optional<TimeNs>> last_capture_;  // per camera
+  std::vector<TimeNs> last_arrival_;                  // per camera, of its latest frame
   std::optional<TimeNs> last_emitted_;
 };
 

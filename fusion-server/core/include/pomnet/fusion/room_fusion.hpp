@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -84,11 +85,13 @@ class RoomFusion {
   // False when the reading is not used (the reason is counted).
   bool add_uwb(align::TagReading reading);
 
-  // Solves the frame sets ready at now_ns, oldest first. A live caller that
-  // has fallen behind passes keep_newest = 1: only the newest ready set is
-  // solved and the older ones are skipped (counted as sets_skipped_behind),
-  // so latency stays bounded; offline runs solve every set.
-  std::vector<SetResult> poll(TimeNs now_ns, std::size_t keep_newest = SIZE_MAX);
+  // Solves the frame sets ready at now_ns, oldest first. A live caller
+  // passes max_wait: a set that has waited longer than that since it became
+  // ready, while a newer one is ready too, means solving has fallen behind;
+  // it is skipped (counted as sets_skipped_behind) so that latency stays
+  // bounded. Sets that arrive late together (a network stall) have not
+  // waited and are all solved. Offline runs solve every set.
+  std::vector<SetResult> poll(TimeNs now_ns, TimeNs max_wait_ns = std::numeric_limits<TimeNs>::max());
   // Solves every pending set (at the end of a file, or at shutdown).
   std::vector<SetResult> flush();
   // When poll() next has work without new input, for a caller that waits.

@@ -40,12 +40,12 @@ struct ServerOptions {
   // readers see only the live one with the highest strength. A standby runs
   // with a lower value and takes over within the 750 ms liveliness lease.
   std::uint32_t ownership_strength = 100;
-  // When solving falls behind, at most this many of the newest ready sets
-  // are solved per pass and the older ones are skipped (sets_skipped_behind),
-  // so latency stays bounded. More rides out a thread that waited for a
-  // core, but an overloaded server then runs that many sets late for good
-  // (bench_fusion, 8 rooms: p50 60 ms with 1, 200 ms with 3).
-  std::size_t keep_sets = 1;
+  // Solving has fallen behind when a ready set waited longer than this for
+  // its room's solver while a newer set is ready too: it is skipped
+  // (sets_skipped_behind), so latency stays bounded. One frame period at 25
+  // frames/s. Sets that arrive late together (a stalled network) did not
+  // wait and are all solved.
+  std::chrono::milliseconds max_wait{40};
 };
 
 class FusionServer {
