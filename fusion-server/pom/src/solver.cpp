@@ -217,8 +217,10 @@ class NaiveSolver final : public Solver {
 //      adds P_y and Q_y over its columns, an opening one subtracts them;
 //   2. the rectangles' a_k enter (opening) or leave (closing) N: each segment
 //      of the row between two rectangle edges multiplies n by one factor,
-//      the exponential of its change of log N (one exp per segment, not per
-//      column), and the prefix bases are brought up to date.
+//      its change of N (one per segment, not per column: a running product
+//      of the row's a_k and 1 / a_k, or where N could underflow the exp of
+//      a running sum of their logs), and the prefix bases are brought up to
+//      date.
 // After the last row, S and sum N * B are the column prefixes at y = H.
 // Cost per camera-iteration: O(sum over event rows of the union width +
 // rectangles + W), no per-pixel work and nothing allocated.
@@ -296,9 +298,9 @@ class FastSolver final : public Solver {
           const int x = breaks[b].x;
           while (b < breaks.size() && breaks[b].x == x) ++b;
           if (b < breaks.size()) segs.push_back(Seg{x, breaks[b].x});
-          // The running sum after the breaks at x is the change of log N
-          // of the segment starting at x (at the row's last column there
-          // is none: they write the spare slot, set below).
+          // The running fold after the breaks at x is the change of N of
+          // the segment starting at x (at the row's last column there is
+          // none: they write the spare slot, set below).
           break_seg.resize(b, b < breaks.size() ? static_cast<int>(segs.size()) - 1 : -1);
         }
         for (int i = row.run0; i < row.run1; ++i) {
