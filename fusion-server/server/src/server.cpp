@@ -149,8 +149,9 @@ class FusionServer::Room {
       for (auto& input : batch) feed(input);
       batch.clear();
       const TimeNs now = clock_.now_ns();
-      // Live: when solving falls behind, the newest sets win (older ones are
-      // skipped and counted) so that latency stays bounded.
+      // Live: when solving falls behind, a set that waited longer than
+      // max_wait while a newer one is ready is skipped (and counted), so
+      // that latency stays bounded.
       const TimeNs max_wait = std::chrono::nanoseconds(options_.max_wait).count();
       for (auto& result : fusion_->poll(now, max_wait)) publish(result);
       report_silence(now);

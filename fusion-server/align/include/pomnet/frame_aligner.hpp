@@ -15,8 +15,9 @@
 // Ready sets leave in time order, each with the time it became ready (how
 // long it then waited is the caller's lag). Frames that cannot be used are
 // dropped with a reason: unknown camera, duplicate, late (its set has already
-// left), out of order (older than the camera's last frame). Clock skew between camera boxes
-// within the tolerance is absorbed because matching is by capture time only.
+// left), out of order (older than the camera's last frame). Clock skew
+// between camera boxes within the tolerance is absorbed because matching is
+// by capture time only.
 //
 // Pure: time is a parameter (arrival time, poll time), nothing sleeps.
 
@@ -187,7 +188,7 @@ class FrameAligner {
 
   // When the set became ready, if it is at now_ns: the earliest moment one
   // of the conditions above held (for a set whose missing cameras moved past
-  // it, the arrival of their latest frames: at most later than the moment).
+  // it, the arrival of their latest frames, no earlier than that moment).
   std::optional<TimeNs> ready_since(const FrameSet<Frame>& set, TimeNs now_ns) const {
     if (set.complete()) return std::min(set.last_arrival_ns, now_ns);
     std::optional<TimeNs> since;
