@@ -102,14 +102,14 @@ inline constexpr double kShallowLogSum = -598.67 + 40;
 
 struct Kernels {
   // Each row of the plan in order (see SweepPlan); n, base and basenb hold
-  // 1, 0 and 0 on every column at the start (the caller's). For each x of each run, p = base[x]
-  // + n[x] * y and q = basenb[x] + n[x] * CB_y[x] are P_y and Q_y; m = n[x]
-  // * the column's factor (or exact.at, see kDeepN); n[x] = m, base[x] = p
-  // - m * y, basenb[x] = q - m * CB_y[x] (so the prefixes at row y are
-  // kept); and p, q are summed along the row from 0 at its first run: ip[x0]
-  // = the sum before x0, ip[x + 1] = ip[x] + p, same for iq (written between
-  // runs too). Then each of the row's reads: sum_n[slot] = ip[x1] - ip[x0],
-  // sum_nb[slot] = iq[x1] - iq[x0].
+  // 1, 0 and 0 on every column at the start (the caller's). For each x of
+  // each run, p = base[x] + n[x] * y and q = basenb[x] + n[x] * CB_y[x] are
+  // P_y and Q_y; m = n[x] * the column's factor (or exact.at, see kDeepN);
+  // n[x] = m, base[x] = p - m * y, basenb[x] = q - m * CB_y[x] (so the
+  // prefixes at row y are kept); and p, q are summed along the row from 0 at
+  // its first run: ip[x0] = the sum before x0, ip[x + 1] = ip[x] + p, same
+  // for iq (written between runs too). Then each of the row's reads:
+  // sum_n[slot] = ip[x1] - ip[x0], sum_nb[slot] = iq[x1] - iq[x0].
   void (*sweep)(const SweepPlan& plan, const ExactN& exact, double* n, double* base, double* basenb, double* ip,
                 double* iq, double* sum_n, double* sum_nb);
   // For k in [0, count): ratio[k] = the cell's log ratio (x0 - x1) (x0 +
