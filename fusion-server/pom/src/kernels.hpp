@@ -53,7 +53,9 @@ class ColumnBuffer {
 // most 15 (lanes outside the run repeat a neighbour's). factor is 64-byte
 // aligned and may be read 16 values from any step_base. cb + run.cb points
 // at the view's column prefixes CB_y over the run's columns (aligned as the
-// columns are: cb[run.cb + x - x0] at x % 8 == 0 is 64-byte aligned).
+// columns are: cb[run.cb + x - x0] at x % 8 == 0 is 64-byte aligned), and
+// run.cb >= x0 + 8, so that cb + run.cb - x0 (and the first vector's 7
+// columns before x0) lie in the buffer.
 struct SweepRun {
   int x0, x1;  // columns [x0, x1)
   int cb;      // offset of its view prefixes in SweepPlan::cb

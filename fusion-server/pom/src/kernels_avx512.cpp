@@ -181,7 +181,7 @@ POMNET_AVX512 void sweep_rows(const SweepPlan& plan_in, const ExactN& exact, dou
       const SweepRun run = plan.runs[i];
       const int x0 = run.x0;
       const int x1 = run.x1;
-      const double* cb = plan.cb + run.cb - x0;  // at column x: cb + x
+      const double* cb = plan.cb + run.cb - x0;  // at column x: cb + x (see SweepRun)
       ip[x0] = _mm512_cvtsd_f64(cp);
       iq[x0] = _mm512_cvtsd_f64(cq);
       // Steps at columns x % 8 == 0, where the arrays are 64-byte aligned: a

@@ -257,7 +257,9 @@ class FastSolver final : public Solver {
         by_row[static_cast<std::size_t>(r.ymin)].push_back(Event{k, r.xmin, r.xmax + 1, -1});
         by_row[static_cast<std::size_t>(r.ymax) + 1].push_back(Event{k, r.xmin, r.xmax + 1, +1});
       }
-      int cb_size = 8;  // slack before the first run: the first vector step may point up to 7 columns before it
+      // Slack before the first run, so that cb + run.cb - x0 lies in the
+      // buffer (detail::SweepRun).
+      int cb_size = w + 8;
       for (int y = 0; y <= h; ++y) {
         const auto& ev = by_row[static_cast<std::size_t>(y)];
         if (ev.empty()) continue;
