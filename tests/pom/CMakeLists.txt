@@ -1,5 +1,5 @@
 # Unit tests of the POM solver, UWB term and detections on hand-made rooms.
-pomnet_test(NAME test_pom SOURCES solver_test.cpp uwb_term_test.cpp detections_test.cpp
+pomnet_test(NAME test_pom SOURCES solver_test.cpp camera_view_test.cpp uwb_term_test.cpp detections_test.cpp
   DEPS pomnet::pom)
 
 # The original program's own test (../shared/pom-reference), run through the

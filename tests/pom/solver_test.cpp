@@ -396,7 +396,7 @@ TEST(Solver, RejectsBadInput) {
   g.rectangles[0][3] = PomRect{0, 0, room.w, 5};
   auto bad = Solver::create(g, {});
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.error(), "pom solver: camera 0 cell 3: rectangle outside the view");
+  EXPECT_EQ(bad.error(), "pom solver: camera 0 cell 3: rectangle outside the 64x48 view");
   Params p;
   p.prior = 0;
   EXPECT_FALSE(Solver::create(room.geometry, p).ok());

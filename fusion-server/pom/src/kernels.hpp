@@ -81,6 +81,9 @@ struct SweepPlan {
   const std::uint64_t* step_lanes;
   const double* factor;  // per segment, this iteration
   const double* cb;      // this frame
+  // The column prefixes CM_y of the camera's valid-pixel mask, laid out as
+  // cb; nullptr when every pixel is valid (CM_y = y).
+  const double* cm;
 };
 
 // Below kDeepN, products of factors lose N (or never get it back once a
@@ -105,9 +108,10 @@ inline constexpr double kShallowLogSum = -598.67 + 40;
 struct Kernels {
   // Each row of the plan in order (see SweepPlan); n, base and basenb hold
   // 1, 0 and 0 on every column at the start (the caller's). For each x of
-  // each run, p = base[x] + n[x] * y and q = basenb[x] + n[x] * CB_y[x] are
-  // P_y and Q_y; m = n[x] * the column's factor (or exact.at, see kDeepN);
-  // n[x] = m, base[x] = p - m * y, basenb[x] = q - m * CB_y[x] (so the
+  // each run, p = base[x] + n[x] * CM_y[x] and q = basenb[x] + n[x] * CB_y[x]
+  // are P_y and Q_y (CM_y[x] = y without a valid mask); m = n[x] * the
+  // column's factor (or exact.at, see kDeepN); n[x] = m, base[x] = p - m *
+  // CM_y[x], basenb[x] = q - m * CB_y[x] (so the
   // prefixes at row y are kept); and p, q are summed along the row from 0 at
   // its first run: ip[x0] = the sum before x0, ip[x + 1] = ip[x] + p, same
   // for iq (written between runs too). Then each of the row's reads:

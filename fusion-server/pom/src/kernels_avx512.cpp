@@ -165,7 +165,9 @@ POMNET_AVX512 inline void sweep_step(const SweepPlan& plan, const ExactN& exact,
   cq = last_lane(sq);
 }
 
-template <bool Checked>
+// Masked: the prefixes of N count the valid pixels of each column (CM_y
+// from plan.cm) instead of the rows above (y).
+template <bool Checked, bool Masked>
 POMNET_AVX512 void sweep_rows(const SweepPlan& plan_in, const ExactN& exact, double* n, double* base,
                               double* basenb, double* ip, double* iq, double* sum_n, double* sum_nb) {
   // (By value: the stores below could alias the caller's struct, which would
@@ -182,6 +184,7 @@ POMNET_AVX512 void sweep_rows(const SweepPlan& plan_in, const ExactN& exact, dou
       const int x0 = run.x0;
       const int x1 = run.x1;
       const double* cb = plan.cb + run.cb - x0;  // at column x: cb + x (see SweepRun)
+      const double* cm = Masked ? plan.cm + run.cb - x0 : nullptr;  // likewise
       ip[x0] = _mm512_cvtsd_f64(cp);
       iq[x0] = _mm512_cvtsd_f64(cq);
       // Steps at columns x % 8 == 0, where the arrays are 64-byte aligned: a
@@ -193,17 +196,18 @@ POMNET_AVX512 void sweep_rows(const SweepPlan& plan_in, const ExactN& exact, dou
       int step = run.step0;
       if (x < x0) {
         const auto head = static_cast<__mmask8>(lanes(x1 - x) & ~lanes(x0 - x));
-        sweep_step<true, Checked>(plan, exact, step++, n, base, basenb, cb + x, y, yv, x, head,
+        sweep_step<true, Checked>(plan, exact, step++, n, base, basenb, cb + x, y,
+                                  Masked ? _mm512_loadu_pd(cm + x) : yv, x, head,
                                   static_cast<__mmask8>(~lanes(x0 - x)), ip, iq, cp, cq);
         x += 8;
       }
       for (; x + 8 <= x1; x += 8) {
-        sweep_step<false, Checked>(plan, exact, step++, n, base, basenb, cb + x, y, yv, x, 0xFF, 0xFF, ip, iq, cp,
-                                   cq);
+        sweep_step<false, Checked>(plan, exact, step++, n, base, basenb, cb + x, y,
+                                   Masked ? _mm512_loadu_pd(cm + x) : yv, x, 0xFF, 0xFF, ip, iq, cp, cq);
       }
       if (x < x1) {
-        sweep_step<true, Checked>(plan, exact, step, n, base, basenb, cb + x, y, yv, x, lanes(x1 - x), 0xFF, ip,
-                                  iq, cp, cq);
+        sweep_step<true, Checked>(plan, exact, step, n, base, basenb, cb + x, y,
+                                  Masked ? _mm512_loadu_pd(cm + x) : yv, x, lanes(x1 - x), 0xFF, ip, iq, cp, cq);
       }
     }
     for (int i = row.read0; i < row.read1; ++i) {
@@ -216,10 +220,16 @@ POMNET_AVX512 void sweep_rows(const SweepPlan& plan_in, const ExactN& exact, dou
 
 POMNET_AVX512 void sweep_avx512(const SweepPlan& plan, const ExactN& exact, double* n, double* base,
                                 double* basenb, double* ip, double* iq, double* sum_n, double* sum_nb) {
-  if (exact.at) {
-    sweep_rows<true>(plan, exact, n, base, basenb, ip, iq, sum_n, sum_nb);
+  if (plan.cm) {
+    if (exact.at) {
+      sweep_rows<true, true>(plan, exact, n, base, basenb, ip, iq, sum_n, sum_nb);
+    } else {
+      sweep_rows<false, true>(plan, exact, n, base, basenb, ip, iq, sum_n, sum_nb);
+    }
+  } else if (exact.at) {
+    sweep_rows<true, false>(plan, exact, n, base, basenb, ip, iq, sum_n, sum_nb);
   } else {
-    sweep_rows<false>(plan, exact, n, base, basenb, ip, iq, sum_n, sum_nb);
+    sweep_rows<false, false>(plan, exact, n, base, basenb, ip, iq, sum_n, sum_nb);
   }
 }
 

@@ -23,11 +23,12 @@ void sweep_scalar(const SweepPlan& plan, const ExactN& exact, double* n, double*
         const int lane = (x - first) % 8;
         const int s = plan.step_base[t] + static_cast<int>((plan.step_lanes[t] >> (8 * lane)) & 0xFF);
         const double c = plan.cb[run.cb + x - run.x0];
-        const double p = base[x] + n[x] * yd;
+        const double rows = plan.cm ? plan.cm[run.cb + x - run.x0] : yd;
+        const double p = base[x] + n[x] * rows;
         const double q = basenb[x] + n[x] * c;
         double m = n[x] * plan.factor[s];
         if (exact.at && !(n[x] >= kDeepN && m >= kDeepN)) m = exact.at(exact.ctx, x, row.y);
-        base[x] = p - m * yd;
+        base[x] = p - m * rows;
         basenb[x] = q - m * c;
         n[x] = m;
         sp += p;

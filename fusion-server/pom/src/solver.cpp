@@ -116,26 +116,35 @@ inline double cell_log_ratio(double A, double D, double I, double J, double a, d
 class NaiveSolver final : public Solver {
  public:
   NaiveSolver(Geometry g, Params p, SolverOptions o) : Solver(std::move(g), p, o) {
-    const std::size_t wh = static_cast<std::size_t>(geometry_.view_width) * geometry_.view_height;
-    const std::size_t ii = static_cast<std::size_t>(geometry_.view_width + 1) * (geometry_.view_height + 1);
     cams_.resize(static_cast<std::size_t>(geometry_.nb_cameras()));
-    for (auto& c : cams_) {
+    for (int i = 0; i < geometry_.nb_cameras(); ++i) {
+      Camera& c = cams_[static_cast<std::size_t>(i)];
+      c.w = geometry_.width(i);
+      c.h = geometry_.height(i);
+      c.valid = geometry_.valid(i);
+      const std::size_t wh = static_cast<std::size_t>(c.w) * c.h;
+      const std::size_t ii = static_cast<std::size_t>(c.w + 1) * (c.h + 1);
       c.neg.resize(wh);
       c.ii_neg.resize(ii);
       c.ii_neg_view.resize(ii);
+      c.valid_pixels = static_cast<double>(wh);
+      if (c.valid) c.valid_pixels = static_cast<double>(std::count(c.valid, c.valid + wh, std::uint8_t{1}));
     }
   }
 
  private:
   struct Camera {
+    int w = 0, h = 0;
+    const std::uint8_t* valid = nullptr;  // nullptr: every pixel
+    double valid_pixels = 0;
     std::vector<double> neg, ii_neg, ii_neg_view;
     std::vector<double> view;
     double ones = 0;
   };
 
   void begin_frame(int camera, const float* values) override {
-    const std::size_t wh = static_cast<std::size_t>(geometry_.view_width) * geometry_.view_height;
     Camera& cam = cams_[static_cast<std::size_t>(camera)];
+    const std::size_t wh = static_cast<std::size_t>(cam.w) * cam.h;
     cam.view.assign(values, values + wh);
     double ones = 0;
     for (std::size_t i = 0; i < wh; ++i) ones += cam.view[i];
@@ -146,8 +155,8 @@ class NaiveSolver final : public Solver {
     Camera& cam = cams_[static_cast<std::size_t>(camera)];
     const double* view = cam.view.data();
     const auto& rects = geometry_.rectangles[static_cast<std::size_t>(camera)];
-    const int w = geometry_.view_width;
-    const int h = geometry_.view_height;
+    const int w = cam.w;
+    const int h = cam.h;
     // Step 1: N = prod of a_k over the rectangles of the cells not ignored.
     std::fill(cam.neg.begin(), cam.neg.end(), 1.0);
     for (int k = 0; k < geometry_.nb_cells; ++k) {
@@ -158,6 +167,10 @@ class NaiveSolver final : public Solver {
         double* row = cam.neg.data() + static_cast<std::size_t>(y) * w;
         for (int x = r.xmin; x <= r.xmax; ++x) row[x] *= a;
       }
+    }
+    // Invalid pixels count in no sum: N there is 0 (B is 0 there already).
+    if (cam.valid) {
+      for (std::size_t i = 0; i < cam.neg.size(); ++i) cam.neg[i] *= cam.valid[i];
     }
     // Integral images of N and N*B; S = sum N, sum N*B.
     const int w1 = w + 1;
@@ -186,7 +199,7 @@ class NaiveSolver final : public Solver {
       snb += linev;
     }
     // Step 2.
-    const double area = static_cast<double>(w) * h * (1 + params_.unexplained) - s;
+    const double area = cam.valid_pixels * (1 + params_.unexplained) - s;
     const double diff = area + (2 * snb - cam.ones);
     const double inv_2s2 = 1 / (2 * params_.sigma2);
     auto box = [&](const double* img, const PomRect& r) {
@@ -230,22 +243,21 @@ class FastSolver final : public Solver {
     const detail::Kernels* simd = options_.allow_simd ? detail::simd_kernels() : nullptr;
     kernels_ = simd ? simd : &detail::scalar_kernels();
     simd_ = simd != nullptr;
-    const int w = geometry_.view_width;
-    const int h = geometry_.view_height;
     const auto g_cells = static_cast<std::size_t>(geometry_.nb_cells);
     const int g_cells_int = geometry_.nb_cells;
     signed_log_a_.resize(2 * g_cells);
     signed_factor_.resize(2 * g_cells);
     lambda_.resize(g_cells);
     cams_.resize(static_cast<std::size_t>(geometry_.nb_cameras()));
-    // Columns are padded so vector kernels may read a little past W + 1.
-    const auto cols = static_cast<std::size_t>(w) + 16;
-    std::vector<std::vector<Event>> by_row(static_cast<std::size_t>(h) + 1);
-    std::vector<int> cover(static_cast<std::size_t>(w) + 1);
     for (int c = 0; c < geometry_.nb_cameras(); ++c) {
       Camera& cam = cams_[static_cast<std::size_t>(c)];
+      const int w = cam.w = geometry_.width(c);
+      const int h = cam.h = geometry_.height(c);
+      // Columns are padded so vector kernels may read a little past W + 1.
+      const auto cols = static_cast<std::size_t>(w) + 16;
+      std::vector<std::vector<Event>> by_row(static_cast<std::size_t>(h) + 1);
+      std::vector<int> cover(static_cast<std::size_t>(w) + 1);
       const auto& rects = geometry_.rectangles[static_cast<std::size_t>(c)];
-      for (auto& v : by_row) v.clear();
       std::vector<Event> events;  // by row
       std::vector<Break> breaks;  // by row, sorted by column
       std::vector<Seg> segs;      // by row
@@ -335,6 +347,14 @@ class FastSolver final : public Solver {
       cam.cb.assign(static_cast<std::size_t>(cb_size) + 16, 0.0);
       cam.cb_last.assign(cols, 0.0);
       cam.colsum.assign(cols, 0.0);
+      cam.valid_pixels = static_cast<double>(w) * h;
+      if (const std::uint8_t* valid = geometry_.valid(c)) {
+        // The column prefixes of the valid mask, laid out as cb: the sweep's
+        // prefixes of N count valid pixels only.
+        cam.cm.assign(static_cast<std::size_t>(cb_size) + 16, 0.0);
+        cam.cm_last.assign(cols, 0.0);
+        column_prefixes(cam, valid, cam.cm.data(), cam.cm_last.data(), cam.valid_pixels);
+      }
       for (auto* v : {&cam.n, &cam.base, &cam.basenb}) v->assign(cols, 0.0);
       // The prefixes are written at x + 1.
       cam.ip.assign(cols, 0.0, 1);
@@ -417,6 +437,7 @@ class FastSolver final : public Solver {
     int k;           // cell
   };
   struct Camera {
+    int w = 0, h = 0;           // its view size
     std::vector<int> cells;     // visible cells
     std::vector<detail::SumRead> reads;  // per event, by row
     std::vector<detail::SweepRun> runs;  // by row
@@ -432,6 +453,9 @@ class FastSolver final : public Solver {
     std::vector<ColumnRect> column_rects;     // ... column_start[x + 1])
     detail::ColumnBuffer cb;    // per frame: column prefixes of the view over each run
     std::vector<double> cb_last;  // per frame: column sums of the whole view (CB_H)
+    detail::ColumnBuffer cm;      // column prefixes of the valid mask, as cb (unset: every pixel valid)
+    std::vector<double> cm_last;  // column sums of the valid mask
+    double valid_pixels = 0;
     std::vector<double> colsum;   // scratch
     double ones = 0;              // per frame: sum of the view
     detail::ColumnBuffer n, base, basenb, ip, iq;  // sweep state, per column
@@ -445,8 +469,16 @@ class FastSolver final : public Solver {
 
   void begin_frame(int camera, const float* view) override {
     Camera& cam = cams_[static_cast<std::size_t>(camera)];
-    const int w = geometry_.view_width;
-    const int h = geometry_.view_height;
+    column_prefixes(cam, view, cam.cb.data(), cam.cb_last.data(), cam.ones);
+  }
+
+  // The column prefixes of image `img` (w * h, row-major) at each event row
+  // over its runs, into `at_rows` (laid out as Camera::cb), its column sums
+  // into `last` and its total into `total`.
+  template <typename Pixel>
+  static void column_prefixes(Camera& cam, const Pixel* img, double* at_rows, double* last, double& total) {
+    const int w = cam.w;
+    const int h = cam.h;
     double* colsum = cam.colsum.data();
     std::fill(cam.colsum.begin(), cam.colsum.end(), 0.0);
     std::size_t next = 0;
@@ -455,17 +487,17 @@ class FastSolver final : public Solver {
         const detail::SweepRow& row = cam.rows[next++];
         for (int i = row.run0; i < row.run1; ++i) {
           const detail::SweepRun& run = cam.runs[static_cast<std::size_t>(i)];
-          std::copy(colsum + run.x0, colsum + run.x1, cam.cb.data() + run.cb);
+          std::copy(colsum + run.x0, colsum + run.x1, at_rows + run.cb);
         }
       }
       if (y == h) break;
-      const float* src = view + static_cast<std::size_t>(y) * w;
+      const Pixel* src = img + static_cast<std::size_t>(y) * w;
       for (int x = 0; x < w; ++x) colsum[x] += src[x];
     }
-    double ones = 0;
-    for (int x = 0; x < w; ++x) ones += colsum[x];
-    std::copy(colsum, colsum + w, cam.cb_last.data());
-    cam.ones = ones;
+    double sum = 0;
+    for (int x = 0; x < w; ++x) sum += colsum[x];
+    std::copy(colsum, colsum + w, last);
+    total = sum;
   }
 
   void begin_iteration(std::span<const double> absence) override {
@@ -484,8 +516,8 @@ class FastSolver final : public Solver {
   void camera_log_ratio(int camera, std::span<const double> absence, std::span<double> ratio) override {
     Camera& cam = cams_[static_cast<std::size_t>(camera)];
     const detail::Kernels& kern = *kernels_;
-    const int w = geometry_.view_width;
-    const int h = geometry_.view_height;
+    const int w = cam.w;
+    const int h = cam.h;
     double* n = cam.n.data();
     double* base = cam.base.data();
     double* basenb = cam.basenb.data();
@@ -515,17 +547,21 @@ class FastSolver final : public Solver {
     const detail::SweepPlan plan{cam.rows.data(),       static_cast<int>(cam.rows.size()),
                                  cam.runs.data(),       cam.reads.data(),
                                  cam.step_base.data(),  cam.step_lanes.data(),
-                                 cam.seg_factor.data(), cam.cb.data()};
+                                 cam.seg_factor.data(), cam.cb.data(),
+                                 cam.cm_last.empty() ? nullptr : cam.cm.data()};
     kern.sweep(plan, exact, n, base, basenb, cam.ip.data(), cam.iq.data(), sum_n, sum_nb);
     // Whole-image sums: the column prefixes at y = H.
-    const double hh = h;
     const double* cbl = cam.cb_last.data();
     double s = 0, snb = 0;
-    for (int x = 0; x < w; ++x) {
-      s += base[x] + n[x] * hh;
-      snb += basenb[x] + n[x] * cbl[x];
+    if (cam.cm_last.empty()) {
+      const double hh = h;
+      for (int x = 0; x < w; ++x) s += base[x] + n[x] * hh;
+    } else {
+      const double* cml = cam.cm_last.data();
+      for (int x = 0; x < w; ++x) s += base[x] + n[x] * cml[x];
     }
-    const double area = static_cast<double>(w) * h * (1 + params_.unexplained) - s;
+    for (int x = 0; x < w; ++x) snb += basenb[x] + n[x] * cbl[x];
+    const double area = cam.valid_pixels * (1 + params_.unexplained) - s;
     const double diff = area + (2 * snb - cam.ones);
     const double inv_2s2 = 1 / (2 * params_.sigma2);
     (void)absence;  // lambda_ holds what step 3 needs of it
@@ -602,6 +638,11 @@ Solver::Solver(Geometry geometry, Params params, SolverOptions options)
   total_.resize(g);
   per_camera_.assign(static_cast<std::size_t>(geometry_.nb_cameras()), std::vector<double>(g, 0.0));
   present_.reserve(static_cast<std::size_t>(geometry_.nb_cameras()));
+  for (int c = 0; c < geometry_.nb_cameras(); ++c) {
+    const std::uint8_t* valid = geometry_.valid(c);
+    const std::size_t wh = static_cast<std::size_t>(geometry_.width(c)) * geometry_.height(c);
+    blind_.push_back(valid != nullptr && std::find(valid, valid + wh, std::uint8_t{1}) == valid + wh);
+  }
 }
 
 Solver::~Solver() = default;
@@ -619,25 +660,58 @@ double Solver::update_absence(std::span<double> absence, std::span<const double>
   return e;
 }
 
+int Geometry::width(int camera) const {
+  const auto c = static_cast<std::size_t>(camera);
+  return c < camera_views.size() && camera_views[c].width > 0 ? camera_views[c].width : view_width;
+}
+
+int Geometry::height(int camera) const {
+  const auto c = static_cast<std::size_t>(camera);
+  return c < camera_views.size() && camera_views[c].height > 0 ? camera_views[c].height : view_height;
+}
+
+const std::uint8_t* Geometry::valid(int camera) const {
+  const auto c = static_cast<std::size_t>(camera);
+  return c < camera_views.size() && !camera_views[c].valid.empty() ? camera_views[c].valid.data() : nullptr;
+}
+
 Result<std::unique_ptr<Solver>> Solver::create(Geometry geometry, Params params, SolverOptions options) {
-  if (geometry.view_width <= 0 || geometry.view_height <= 0) {
-    return Status::error("pom solver: view size must be positive, got " + std::to_string(geometry.view_width) +
-                         "x" + std::to_string(geometry.view_height));
-  }
   if (geometry.nb_cells <= 0) return Status::error("pom solver: no cells");
   if (geometry.rectangles.empty()) return Status::error("pom solver: no cameras");
+  if (!geometry.camera_views.empty() && geometry.camera_views.size() != geometry.rectangles.size()) {
+    return Status::error("pom solver: " + std::to_string(geometry.camera_views.size()) + " camera views for " +
+                         std::to_string(geometry.rectangles.size()) + " cameras");
+  }
   for (std::size_t c = 0; c < geometry.rectangles.size(); ++c) {
+    const int camera = static_cast<int>(c);
+    const int w = geometry.width(camera);
+    const int h = geometry.height(camera);
+    const std::string which = "pom solver: camera " + std::to_string(c);
+    if (w <= 0 || h <= 0 || w > 65536 || h > 65536) {
+      return Status::error(which + ": view size must be positive, got " + std::to_string(w) + "x" +
+                           std::to_string(h));
+    }
+    if (c < geometry.camera_views.size()) {
+      const auto& valid = geometry.camera_views[c].valid;
+      if (!valid.empty() && valid.size() != static_cast<std::size_t>(w) * h) {
+        return Status::error(which + ": valid-pixel mask has " + std::to_string(valid.size()) + " pixels, the " +
+                             std::to_string(w) + "x" + std::to_string(h) + " view " +
+                             std::to_string(static_cast<std::size_t>(w) * h));
+      }
+      for (std::uint8_t v : valid) {
+        if (v > 1) return Status::error(which + ": valid-pixel mask values must be 0 or 1");
+      }
+    }
     const auto& rects = geometry.rectangles[c];
     if (rects.size() != static_cast<std::size_t>(geometry.nb_cells)) {
-      return Status::error("pom solver: camera " + std::to_string(c) + " has " + std::to_string(rects.size()) +
-                           " rectangles for " + std::to_string(geometry.nb_cells) + " cells");
+      return Status::error(which + " has " + std::to_string(rects.size()) + " rectangles for " +
+                           std::to_string(geometry.nb_cells) + " cells");
     }
     for (std::size_t k = 0; k < rects.size(); ++k) {
       const PomRect& r = rects[k];
-      if (r.visible() && (r.xmin < 0 || r.ymin < 0 || r.xmax >= geometry.view_width ||
-                          r.ymax >= geometry.view_height)) {
-        return Status::error("pom solver: camera " + std::to_string(c) + " cell " + std::to_string(k) +
-                             ": rectangle outside the view");
+      if (r.visible() && (r.xmin < 0 || r.ymin < 0 || r.xmax >= w || r.ymax >= h)) {
+        return Status::error(which + " cell " + std::to_string(k) + ": rectangle outside the " +
+                             std::to_string(w) + "x" + std::to_string(h) + " view");
       }
     }
   }
@@ -686,13 +760,14 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
       return Status::error("pom solver: constant term of cell " + std::to_string(k) + " is not finite");
     }
   }
-  const std::size_t wh = static_cast<std::size_t>(geometry_.view_width) * geometry_.view_height;
-  const auto w = static_cast<std::size_t>(geometry_.view_width);
   present_.clear();
-  values_.resize(wh);
   for (int c = 0; c < nc; ++c) {
     const View& v = frame.views[static_cast<std::size_t>(c)];
-    if (!v.present()) continue;
+    // A camera with no valid pixel says nothing (and its image area is 0).
+    if (!v.present() || blind_[static_cast<std::size_t>(c)]) continue;
+    const auto w = static_cast<std::size_t>(geometry_.width(c));
+    const std::size_t wh = w * static_cast<std::size_t>(geometry_.height(c));
+    values_.resize(wh);
     // Converted and checked in one branch-free pass (it vectorises); the
     // first bad pixel is looked for only when there is one.
     bool in_range = true;
@@ -716,6 +791,9 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
       return Status::error("pom solver: view of camera " + std::to_string(c) + " has value " +
                            std::to_string(values_[i]) + " at pixel (" + std::to_string(i % w) + ", " +
                            std::to_string(i / w) + "); view values are in [0, 1]");
+    }
+    if (const std::uint8_t* valid = geometry_.valid(c)) {
+      for (std::size_t i = 0; i < wh; ++i) values_[i] *= static_cast<float>(valid[i]);
     }
     present_.push_back(c);
     begin_frame(c, values_.data());
@@ -766,9 +844,12 @@ Status Solver::solve(const Frame& frame, Solution& out, IterationObserver* obser
 
 void pixel_off_probability(const Geometry& geometry, int camera, std::span<const double> occupancy,
                            std::vector<double>& out) {
-  const int w = geometry.view_width;
-  out.assign(static_cast<std::size_t>(w) * geometry.view_height, 1.0);
-  if (camera < 0 || camera >= geometry.nb_cameras()) return;
+  if (camera < 0 || camera >= geometry.nb_cameras()) {
+    out.clear();
+    return;
+  }
+  const int w = geometry.width(camera);
+  out.assign(static_cast<std::size_t>(w) * geometry.height(camera), 1.0);
   const auto& rects = geometry.rectangles[static_cast<std::size_t>(camera)];
   for (std::size_t k = 0; k < rects.size() && k < occupancy.size(); ++k) {
     const PomRect& r = rects[k];

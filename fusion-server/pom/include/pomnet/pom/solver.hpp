@@ -49,16 +49,33 @@ struct Params {
   double proba_ignored = 1.0;   // cells with a_k above this are left out of the synthetic images
 };
 
-// The static room: view size and each camera's rectangle per cell.
+// A camera's own view, where it is not the room's: cameras of different
+// models have different view sizes, and a camera may have pixels that are no
+// evidence either way (the blank corners of an undistorted view, a region the
+// user masked out). Those pixels are left out of every sum of POM-MATH's
+// steps 2 and 3 (as if the view were only its valid pixels): N, B and the
+// image area count valid pixels only.
+struct CameraView {
+  int width = 0;   // 0: Geometry::view_width x view_height
+  int height = 0;
+  std::vector<std::uint8_t> valid;  // width * height row-major, 1 evidence, 0 not; empty: every pixel
+};
+
+// The static room: view sizes and each camera's rectangle per cell.
 struct Geometry {
-  int view_width = 0;
+  int view_width = 0;   // every camera's view size, unless camera_views gives its own
   int view_height = 0;
   int nb_cells = 0;
   std::vector<std::vector<PomRect>> rectangles;  // [camera][cell], nb_cells each
+  std::vector<CameraView> camera_views;          // empty, or one per camera
   int nb_cameras() const { return static_cast<int>(rectangles.size()); }
+  int width(int camera) const;
+  int height(int camera) const;
+  // Camera's valid-pixel mask, or nullptr when every pixel is evidence.
+  const std::uint8_t* valid(int camera) const;
 };
 
-// One camera's input view for a frame: view_width * view_height pixels,
+// One camera's input view for a frame: width(c) * height(c) pixels,
 // row-major, either a binary mask (bytes 0 or 1) or values in [0, 1] (the
 // original reads a PNG as (R + G + B) / (3 * 255), grey levels included).
 // Neither set: the camera is missing in this frame.
@@ -158,7 +175,8 @@ class Solver {
   std::vector<double> total_;
   std::vector<std::vector<double>> per_camera_;
   std::vector<int> present_;
-  std::vector<float> values_;  // one view converted to floats
+  std::vector<bool> blind_;  // per camera: no valid pixel at all
+  std::vector<float> values_;  // one view converted to floats (invalid pixels 0)
 };
 
 // The probability that each pixel of camera c's average synthetic image stays
