@@ -14,9 +14,12 @@
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/text_format.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "pomnet/geometry/camera_model.hpp"
 #include "pomnet/geometry/grid.hpp"
 #include "pomnet/geometry/rectangles.hpp"
+#include "pomnet/geometry/view_mapper.hpp"
 
 namespace pomnet::config {
 namespace {
@@ -372,13 +375,58 @@ void check_fusion(Validator& v, const Scope& room_scope, const Room& room) {
   v.positive(f, "uwb_beta");
   v.positive(f, "uwb_window");
   v.range(f, "detection_threshold", 0, true, 1, true);
+  if (room.fusion().has_detection_rule() && room.fusion().detection_rule() == Fusion::DETECTION_RULE_UNSET)
+    v.error(f, "detection_rule", "must be MASS_PEAKS or COMPONENTS");
+  if (room.fusion().has_detection_radius()) v.positive(f, "detection_radius");
+  v.positive(f, "detection_mass");
   v.positive(f, "tag_radius");
   if (room.fusion().has_align_tolerance()) v.positive(f, "align_tolerance");
   v.positive(f, "deadline");
 }
 
+// A floor region needs a kind and a polygon of at least 3 finite vertices.
+void check_floor_regions(Validator& v, const Scope& room_scope, const Room& room) {
+  for (int i = 0; i < room.floor_regions_size(); ++i) {
+    const auto& region = room.floor_regions(i);
+    const Scope r = v.child(room_scope, "floor_regions", i, region);
+    if (!region.has_kind() || region.kind() == FloorRegion::KIND_UNSET)
+      v.error(r, "kind", region.has_kind() ? "must be NOT_SCORED or NOT_WALKABLE" : "required field is missing");
+    const int n = region.polygon_size();
+    if (n < 6 || n % 2 != 0) {
+      v.error(r, "polygon", "needs x, y pairs of at least 3 vertices, got " + std::to_string(n) + " values");
+      continue;
+    }
+    for (int j = 0; j < n; ++j)
+      if (!std::isfinite(region.polygon(j))) {
+        v.error(r, "polygon", "must be finite numbers, got " + num(region.polygon(j)), j);
+        break;
+      }
+  }
+}
+
+// A camera's valid_mask, if any, must be a readable image of its view or
+// captured image size. Relative paths are relative to `base` (the room
+// file's folder).
+void check_valid_mask(Validator& v, const Scope& c, const Camera& camera, const geometry::CameraModel& model,
+                      const std::filesystem::path& base) {
+  if (!camera.has_valid_mask()) return;
+  if (camera.valid_mask().empty()) {
+    v.error(c, "valid_mask", "must name an image file");
+    return;
+  }
+  const std::filesystem::path path = base / camera.valid_mask();
+  const cv::Mat image = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+  if (image.empty()) {
+    v.error(c, "valid_mask", "cannot read \"" + path.string() + "\" as an image");
+    return;
+  }
+  auto region = geometry::valid_view_region(model, false, image);
+  if (!region) v.error(c, "valid_mask", "\"" + path.string() + "\": " + region.error());
+}
+
 // A camera must see at least one grid cell's rectangle.
-void check_coverage(Validator& v, const Scope& room_scope, const Room& room, const std::vector<bool>& camera_ok) {
+void check_coverage(Validator& v, const Scope& room_scope, const Room& room, const std::vector<bool>& camera_ok,
+                    const std::filesystem::path& base) {
   const auto grid = geometry::grid_from_config(room.grid());
   const auto person = geometry::person_from_config(room.person());
   for (int i = 0; i < room.cameras_size(); ++i) {
@@ -396,10 +444,11 @@ void check_coverage(Validator& v, const Scope& room_scope, const Room& room, con
     if (!seen)
       v.error(c, "pose", "the camera sees no grid cell: no cell's person rectangle falls in its view "
                          "(check position, look_at and the grid)");
+    check_valid_mask(v, c, room.cameras(i), *cam, base);
   }
 }
 
-void fill_defaults(Room& room) {
+void fill_defaults(Room& room, const std::filesystem::path& base) {
   auto* g = room.mutable_grid();
   g->set_origin_x(g->origin_x());
   g->set_origin_y(g->origin_y());
@@ -411,13 +460,18 @@ void fill_defaults(Room& room) {
     }
     cam.set_fps(cam.fps());
     max_fps = std::max(max_fps, cam.fps());
+    cam.set_valid_from_undistortion(cam.valid_from_undistortion());
+    if (cam.has_valid_mask()) cam.set_valid_mask((base / cam.valid_mask()).lexically_normal().string());
+    // Only the look-at form has defaults: touching position, look_at or up
+    // of an rvec + tvec pose would create them and make it both forms.
     auto* pose = cam.mutable_pose();
-    if (pose->has_position() && !pose->has_up()) pose->mutable_up()->set_z(1);
-    for (auto* v : {pose->mutable_position(), pose->mutable_look_at(), pose->mutable_up()}) {
-      if (pose->rvec_size() > 0) break;
-      v->set_x(v->x());
-      v->set_y(v->y());
-      v->set_z(v->z());
+    if (pose->has_position()) {
+      if (!pose->has_up()) pose->mutable_up()->set_z(1);
+      for (auto* v : {pose->mutable_position(), pose->mutable_look_at(), pose->mutable_up()}) {
+        v->set_x(v->x());
+        v->set_y(v->y());
+        v->set_z(v->z());
+      }
     }
   }
   auto* p = room.mutable_person();
@@ -444,6 +498,9 @@ void fill_defaults(Room& room) {
   f->set_uwb_alpha(f->uwb_alpha());
   f->set_uwb_beta(f->uwb_beta());
   f->set_uwb_window(f->uwb_window());
+  f->set_detection_rule(f->detection_rule());
+  if (!f->has_detection_radius()) f->set_detection_radius(p->width());
+  f->set_detection_mass(f->detection_mass());
   f->set_detection_threshold(f->detection_threshold());
   f->set_tag_radius(f->tag_radius());
   if (!f->has_align_tolerance()) f->set_align_tolerance(0.5 / max_fps);
@@ -452,6 +509,8 @@ void fill_defaults(Room& room) {
 
 Result<Room> validate(Room room, const std::string& source, const Tree* tree) {
   Validator v(source, tree != nullptr);
+  // Files a room names (valid masks) are relative to the room file.
+  const std::filesystem::path base = std::filesystem::path(source).parent_path();
   Scope root;
   root.msg = &room;
   root.tree = tree;
@@ -477,13 +536,14 @@ Result<Room> validate(Room room, const std::string& source, const Tree* tree) {
   const bool person_ok = v.errors().size() == before_person;
   check_uwb(v, root, room);
   check_fusion(v, root, room);
-  if (grid_ok && person_ok) check_coverage(v, root, room, camera_ok);
+  check_floor_regions(v, root, room);
+  if (grid_ok && person_ok) check_coverage(v, root, room, camera_ok, base);
   if (!v.errors().empty()) {
     std::string all;
     for (const auto& e : v.errors()) all += (all.empty() ? "" : "\n") + e;
     return Status::error(std::move(all));
   }
-  fill_defaults(room);
+  fill_defaults(room, base);
   return room;
 }
 
