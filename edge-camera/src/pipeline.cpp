@@ -73,31 +73,17 @@ Result<Pipeline> Pipeline::create(const geometry::CameraModel& camera, const Pip
   if (p.image_size_.area() <= 0 || p.view_size_.area() <= 0) {
     return Status::error("camera \"" + camera.id() + "\": empty image or view size");
   }
+  cv::Size processing = p.view_size_;
   switch (options.processing_size) {
-    case ProcessingSize::kFull: p.processing_size_ = p.image_size_; break;
+    case ProcessingSize::kFull: processing = p.image_size_; break;
     case ProcessingSize::kHalf:
-      p.processing_size_ = cv::Size((p.image_size_.width + 1) / 2, (p.image_size_.height + 1) / 2);
+      processing = cv::Size((p.image_size_.width + 1) / 2, (p.image_size_.height + 1) / 2);
       break;
-    case ProcessingSize::kView: p.processing_size_ = p.view_size_; break;
+    case ProcessingSize::kView: break;
   }
-  const cv::Mat distortion = camera.distortion_cv();
-  p.remap_ = options.undistort && !distortion.empty() && cv::countNonZero(distortion) > 0;
-  if (p.remap_) {
-    // Maps for the image the remap runs on. Below full size the frame is
-    // shrunk first (INTER_AREA) and undistorted at processing size: 4x fewer
-    // pixels to remap at half size. The scaled camera matrix follows
-    // cv::resize's convention, x' = (x + 0.5) * s - 0.5; distortion acts on
-    // normalised coordinates and does not change.
-    cv::Mat K = camera.camera_matrix_cv();
-    const double sx = static_cast<double>(p.processing_size_.width) / p.image_size_.width;
-    const double sy = static_cast<double>(p.processing_size_.height) / p.image_size_.height;
-    K.at<double>(0, 0) *= sx;
-    K.at<double>(0, 1) *= sx;
-    K.at<double>(0, 2) = (K.at<double>(0, 2) + 0.5) * sx - 0.5;
-    K.at<double>(1, 1) *= sy;
-    K.at<double>(1, 2) = (K.at<double>(1, 2) + 0.5) * sy - 0.5;
-    cv::initUndistortRectifyMap(K, distortion, cv::Mat(), K, p.processing_size_, CV_16SC2, p.map1_, p.map2_);
-  }
+  // Below full size the frame is shrunk first and undistorted at processing
+  // size: 4x fewer pixels to remap at half size.
+  p.mapper_ = geometry::ViewMapper(camera, processing, options.undistort);
   const double threshold = options.threshold;
   if (options.subtractor == Subtractor::kMog2) {
     p.subtractor_ = cv::createBackgroundSubtractorMOG2(options.history, threshold > 0 ? threshold : 16.0, true);
@@ -130,16 +116,7 @@ PipelineResult Pipeline::process(const cv::Mat& frame) {
     cv::cvtColor(frame, bgr_, cv::COLOR_BGRA2BGR);
     bgr = &bgr_;
   }
-  const cv::Mat* shrunk = bgr;
-  if (processing_size_ != image_size_) {
-    cv::resize(*bgr, undistorted_, processing_size_, 0, 0, cv::INTER_AREA);
-    shrunk = &undistorted_;
-  }
-  if (remap_) {
-    cv::remap(*shrunk, small_, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  } else {
-    small_ = *shrunk;  // shares the buffer; no copy
-  }
+  mapper_.to_processing(*bgr, undistorted_, small_);
   // Automatic rate: OpenCV's fast schedule while warming up, then 1/history,
   // so that a person who stays still fades into the background only after
   // about 0.1 * history frames (MOG2's background ratio 0.9).
@@ -158,7 +135,7 @@ PipelineResult Pipeline::process(const cv::Mat& frame) {
   if (!open_kernel_.empty()) cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, open_kernel_);
   if (!close_kernel_.empty()) cv::morphologyEx(mask_, mask_, cv::MORPH_CLOSE, close_kernel_);
   if (options_.min_blob_area > 0) {
-    const double scale = static_cast<double>(processing_size_.area()) / view_size_.area();
+    const double scale = static_cast<double>(processing_size().area()) / view_size_.area();
     const int min_area = static_cast<int>(std::lround(options_.min_blob_area * scale));
     const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
     std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);
@@ -175,12 +152,7 @@ PipelineResult Pipeline::process(const cv::Mat& frame) {
       }
     }
   }
-  if (processing_size_ != view_size_) {
-    cv::resize(mask_, view_, view_size_, 0, 0, cv::INTER_AREA);
-    cv::threshold(view_, view_, 127, 255, cv::THRESH_BINARY);
-  } else {
-    view_ = mask_;
-  }
+  mapper_.processing_to_view(mask_, view_);
   result.warm = true;
   result.view_mask = view_;
   result.foreground_pixels = cv::countNonZero(view_);

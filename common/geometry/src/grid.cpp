@@ -27,4 +27,27 @@ Grid grid_from_config(const config::Grid& grid) {
   return g;
 }
 
+bool inside(const config::FloorRegion& region, double x, double y) {
+  const int n = region.polygon_size() / 2;
+  bool in = false;
+  for (int i = 0, j = n - 1; i < n; j = i++) {
+    const double xi = region.polygon(2 * i), yi = region.polygon(2 * i + 1);
+    const double xj = region.polygon(2 * j), yj = region.polygon(2 * j + 1);
+    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
+  }
+  return in;
+}
+
+std::vector<bool> cells_in_regions(const Grid& grid, const config::Room& room, config::FloorRegion::Kind kind) {
+  std::vector<bool> in(static_cast<std::size_t>(grid.count()), false);
+  for (const auto& region : room.floor_regions()) {
+    if (region.kind() != kind) continue;
+    for (int k = 0; k < grid.count(); ++k) {
+      const Eigen::Vector2d c = grid.cell_centre(k);
+      if (inside(region, c.x(), c.y())) in[static_cast<std::size_t>(k)] = true;
+    }
+  }
+  return in;
+}
+
 }  // namespace pomnet::geometry

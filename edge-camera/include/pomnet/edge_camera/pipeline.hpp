@@ -37,6 +37,7 @@
 #include <opencv2/video/background_segm.hpp>
 
 #include "pomnet/geometry/camera_model.hpp"
+#include "pomnet/geometry/view_mapper.hpp"
 #include "pomnet/status.hpp"
 
 namespace pomnet::edge_camera {
@@ -94,16 +95,15 @@ class Pipeline {
   int view_width() const { return view_size_.width; }
   int view_height() const { return view_size_.height; }
   cv::Size image_size() const { return image_size_; }
-  cv::Size processing_size() const { return processing_size_; }
+  cv::Size processing_size() const { return mapper_.processing_size(); }
   std::uint64_t frames_processed() const { return processed_; }
   const PipelineOptions& options() const { return options_; }
 
  private:
   Pipeline() = default;
   PipelineOptions options_;
-  cv::Size image_size_, view_size_, processing_size_;
-  bool remap_ = false;
-  cv::Mat map1_, map2_;
+  cv::Size image_size_, view_size_;
+  geometry::ViewMapper mapper_;  // steps 2-3 and 7
   cv::Ptr<cv::BackgroundSubtractor> subtractor_;
   cv::Mat open_kernel_, close_kernel_;
   // Buffers reused frame to frame.

@@ -4,6 +4,7 @@
 // (ix+1)*cell_size) x [origin_y + iy*cell_size, ...), half-open.
 
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -30,5 +31,11 @@ struct Grid {
 // grid covers the whole room and 7.0 / 0.2 gives 35, not 36. The config must
 // have been validated (sizes and cell size > 0).
 Grid grid_from_config(const config::Grid& grid);
+
+// Whether (x, y) lies inside a floor region's polygon (even-odd rule; a
+// point on an edge may fall either way).
+bool inside(const config::FloorRegion& region, double x, double y);
+// Per cell of the grid: whether its centre lies in a region of that kind.
+std::vector<bool> cells_in_regions(const Grid& grid, const config::Room& room, config::FloorRegion::Kind kind);
 
 }  // namespace pomnet::geometry
