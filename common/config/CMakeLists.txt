@@ -19,4 +19,4 @@ set_target_properties(pomnet_config_proto PROPERTIES POSITION_INDEPENDENT_CODE O
 pomnet_library(NAME config
   SOURCES src/room.cpp
   PUBLIC_DEPS pomnet::config_proto pomnet::core
-  PRIVATE_DEPS pomnet::geometry)
+  PRIVATE_DEPS pomnet::geometry opencv_imgcodecs)

@@ -2,7 +2,7 @@
 # detections, tag association) without DDS.
 pomnet_library(NAME fusion SOURCES src/room_fusion.cpp
   PUBLIC_DEPS pomnet::align pomnet::config pomnet::geometry pomnet::pom pomnet::status_registry
-  PRIVATE_DEPS pomnet::rle)
+  PRIVATE_DEPS pomnet::rle opencv_imgcodecs)
 
 # pomnet::fusion_offline — the fusion on files (masks, frame times, UWB log),
 # or on an MCAP recording (offline_mcap.cpp: CDR silhouettes and UWB readings

@@ -60,7 +60,12 @@ Offline mode (no DDS; deterministic, byte-identical output on every run):
   --offline             run on files instead of DDS (exactly one --room)
   --sim-dir DIR         a `pomnet sim` output folder: DIR/masks, DIR/frames.csv, DIR/uwb.csv
   --masks DIR           masks, DIR/<camera>/<frame 6 digits>.png or mask_<frame>.png
-                        (what pomnet-edge-camera --write-masks writes); overrides --sim-dir
+                        (what pomnet-edge-camera --write-masks writes); overrides --sim-dir.
+                        Each mask is at the camera's POM view size, or at its captured
+                        image size (see --image-masks); any other size is an error
+  --image-masks KIND    what an image-size mask is: raw (default: drawn on the captured,
+                        distorted image; undistorted and scaled to the view exactly as
+                        the edge does) or undistorted (already undistorted; only scaled)
   --frame-times FILE    CSV frame,time_ns (overrides --sim-dir)
   --uwb FILE            UWB log CSV tag,time_ns,x,y,z,sigma (overrides --sim-dir)
   --mcap FILE           a `pomnet record` recording instead: the room's silhouettes and
@@ -90,6 +95,7 @@ struct Args {
   spdlog::level::level_enum log_level = spdlog::level::info;
   bool offline = false;
   std::string sim_dir, masks, frame_times, uwb, estimates, mcap;
+  bool image_masks_undistorted = false;
 };
 
 // value as a whole number in [low, high], or nothing.
@@ -156,6 +162,10 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       a.sim_dir = value;
     } else if (arg == "--masks") {
       a.masks = value;
+    } else if (arg == "--image-masks") {
+      if (value != "raw" && value != "undistorted")
+        return usage_error("--image-masks is raw or undistorted, not '" + value + "'");
+      a.image_masks_undistorted = value == "undistorted";
     } else if (arg == "--frame-times") {
       a.frame_times = value;
     } else if (arg == "--uwb") {
@@ -197,6 +207,7 @@ int run_offline(const Args& a, const pomnet::config::Room& room) {
   const std::filesystem::path sim(a.sim_dir);
   input.masks_dir = !a.masks.empty() ? std::filesystem::path(a.masks) : sim / "masks";
   input.frame_times = !a.frame_times.empty() ? std::filesystem::path(a.frame_times) : sim / "frames.csv";
+  input.image_masks_undistorted = a.image_masks_undistorted;
   if (!a.uwb.empty()) input.uwb_log = a.uwb;
   else if (!a.sim_dir.empty() && std::filesystem::exists(sim / "uwb.csv")) input.uwb_log = sim / "uwb.csv";
   if (a.mcap.empty() && a.sim_dir.empty() && (a.masks.empty() || a.frame_times.empty()))

@@ -12,3 +12,8 @@ target_compile_definitions(test_fusion_live PRIVATE
   POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>"
   POMNET_EDGE_CAMERA="$<TARGET_FILE:pomnet-edge-camera>")
 add_dependencies(test_fusion_live pomnet pomnet-fusion-server pomnet-edge-camera)
+
+# Rooms as users calibrate them (rvec poses, two camera models, distortion,
+# floor regions, raw-image masks offline), loaded from real files.
+pomnet_test(NAME test_real_room SOURCES real_room_test.cpp
+  DEPS pomnet::fusion pomnet::fusion_offline pomnet::rle opencv_imgcodecs opencv_imgproc opencv_calib3d)

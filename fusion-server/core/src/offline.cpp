@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pomnet/edge_uwb/core.hpp"
+#include "pomnet/geometry/view_mapper.hpp"
 #include "pomnet/metrics/csv.hpp"
 #include "pomnet/rle.hpp"
 
@@ -94,6 +95,11 @@ Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input
   auto room_frame = edge_uwb::RoomFrame::from_room(fusion.room());
   if (!room_frame) return room_frame.status();
 
+  auto cameras = geometry::cameras_from_config(fusion.room());
+  if (!cameras) return cameras.status();
+  std::vector<geometry::ViewMapper> mappers;
+  for (const auto& c : *cameras) mappers.emplace_back(c);
+
   OfflineSummary summary;
   std::map<TimeNs, std::int64_t> frame_of_time;
   auto write = [&](const std::vector<SetResult>& results) {
@@ -110,13 +116,29 @@ Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input
       ++summary.uwb_readings;
     }
     frame_of_time[f.time_ns] = f.frame;
-    for (const auto& camera : fusion.cameras()) {
+    for (std::size_t c = 0; c < fusion.cameras().size(); ++c) {
+      const auto& camera = fusion.cameras()[c];
       const auto dir = input.masks_dir / camera;
-      cv::Mat mask = cv::imread((dir / mask_name(f.frame)).string(), cv::IMREAD_GRAYSCALE);
-      if (mask.empty()) mask = cv::imread((dir / ("mask_" + mask_name(f.frame))).string(), cv::IMREAD_GRAYSCALE);
+      auto path = dir / mask_name(f.frame);
+      cv::Mat mask = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+      if (mask.empty()) {
+        path = dir / ("mask_" + mask_name(f.frame));
+        mask = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+      }
       if (mask.empty()) {
         ++summary.missing_masks;
         continue;
+      }
+      const geometry::ViewMapper& mapper = mappers[c];
+      if (mask.size() == mapper.image_size() && mask.size() != mapper.view_size() && !input.image_masks_undistorted) {
+        mask = mapper.mask_to_view(mask);
+      } else if (mask.size() != mapper.view_size() && mask.size() != mapper.image_size()) {
+        return Status::error(path.string() + ": " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) +
+                             " mask fits neither camera '" + camera + "''s " +
+                             std::to_string(mapper.view_size().width) + "x" +
+                             std::to_string(mapper.view_size().height) + " view nor its " +
+                             std::to_string(mapper.image_size().width) + "x" +
+                             std::to_string(mapper.image_size().height) + " image");
       }
       const auto bytes = rle::encode_mask(mask.data, mask.cols, mask.rows, static_cast<std::ptrdiff_t>(mask.step));
       SilhouetteIn s;

@@ -6,6 +6,9 @@
 #include <tuple>
 #include <utility>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "pomnet/geometry/view_mapper.hpp"
 #include "pomnet/rle.hpp"
 
 namespace pomnet::fusion {
@@ -40,28 +43,43 @@ std::string person_of(const config::Room& room, const std::string& tag) {
 
 }  // namespace
 
+Result<pom::Geometry> solver_geometry(const config::Room& room) {
+  auto cameras = geometry::cameras_from_config(room);
+  if (!cameras) return cameras.status();
+  const auto grid = geometry::grid_from_config(room.grid());
+  pom::Geometry g;
+  g.rectangles = geometry::pom_rectangles(*cameras, grid, geometry::person_from_config(room.person()));
+  g.nb_cells = grid.count();
+  g.view_width = cameras->front().view_width();
+  g.view_height = cameras->front().view_height();
+  for (std::size_t c = 0; c < cameras->size(); ++c) {
+    const auto& model = (*cameras)[c];
+    const auto& camera = room.cameras(static_cast<int>(c));
+    cv::Mat user_mask;
+    if (camera.has_valid_mask()) {
+      user_mask = cv::imread(camera.valid_mask(), cv::IMREAD_GRAYSCALE);
+      if (user_mask.empty())
+        return Status::error("camera '" + camera.id() + "': cannot read valid_mask \"" + camera.valid_mask() + "\"");
+    }
+    auto valid = geometry::valid_view_region(model, camera.valid_from_undistortion(), user_mask);
+    if (!valid) return Status::error("camera '" + camera.id() + "': " + valid.error());
+    g.camera_views.push_back(pom::CameraView{model.view_width(), model.view_height(), std::move(valid).value()});
+  }
+  // Nobody stands on a cell that is not walkable: it explains no pixel.
+  const auto blocked = geometry::cells_in_regions(grid, room, config::FloorRegion::NOT_WALKABLE);
+  for (auto& rects : g.rectangles)
+    for (std::size_t k = 0; k < rects.size(); ++k)
+      if (blocked[k]) rects[k] = PomRect::not_visible();
+  return g;
+}
+
 Result<std::unique_ptr<RoomFusion>> RoomFusion::create(const config::Room& room,
                                                        dds::StatusRegistry& status,
                                                        FusionOptions options) {
   if (room.cameras_size() == 0) return Status::error("room '" + room.id() + "' has no cameras");
-  pom::Geometry geometry;
-  try {
-    geometry.rectangles = geometry::pom_rectangles(room);
-  } catch (const std::exception& e) {
-    return Status::error("room '" + room.id() + "': " + e.what());
-  }
-  // The solver takes one view size for every camera.
-  const auto& first = room.cameras(0);
-  for (const auto& c : room.cameras()) {
-    if (c.view_width() != first.view_width() || c.view_height() != first.view_height())
-      return Status::error("room '" + room.id() + "': camera '" + c.id() +
-                           "' has another POM view size than camera '" + first.id() +
-                           "'; the solver needs one view size per room");
-  }
-  geometry.view_width = static_cast<int>(first.view_width());
-  geometry.view_height = static_cast<int>(first.view_height());
-  geometry.nb_cells = geometry.rectangles.empty() ? 0 : static_cast<int>(geometry.rectangles[0].size());
-  auto solver = pom::Solver::create(std::move(geometry), solver_params(room.fusion()), options.solver);
+  auto geometry = solver_geometry(room);
+  if (!geometry) return Status::error("room '" + room.id() + "': " + geometry.error());
+  auto solver = pom::Solver::create(std::move(geometry).value(), solver_params(room.fusion()), options.solver);
   if (!solver) return Status::error("room '" + room.id() + "': " + solver.error());
   const bool uwb = options.uwb_enabled.value_or(room.fusion().uwb_enabled());
   return std::unique_ptr<RoomFusion>(new RoomFusion(room, status, uwb, std::move(solver).value()));
@@ -73,6 +91,7 @@ RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bo
       status_(status),
       uwb_enabled_(uwb_enabled),
       grid_(geometry::grid_from_config(room.grid())),
+      not_walkable_(geometry::cells_in_regions(grid_, room, config::FloorRegion::NOT_WALKABLE)),
       solver_(std::move(solver)),
       aligner_(aligner_options(room)),
       tags_(seconds_to_ns(room.fusion().uwb_window())) {
@@ -90,6 +109,8 @@ RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bo
   last_frame_.resize(camera_ids_.size());
   // Every drop reason shows in NodeStatus from the start, at 0.
   status_.counter("sets_skipped_behind");
+  status_.counter("sets_capped");
+  status_.counter("detections_not_scored");
   status_.counter("frames_missing");
   for (const char* reason : {"unknown_camera", "decode_error", "wrong_size", "duplicate", "late",
                              "out_of_order", "uwb_outside_room", "uwb_invalid"})
@@ -229,21 +250,44 @@ SetResult RoomFusion::solve(align::FrameSet<Mask>& set) {
     return out;
   }
   status_.counter("sets_solved").inc();
+  // Stopped by the iteration cap before the tolerance held: the map is
+  // usable but not the fixed point (raise fusion.max_iterations if common).
+  if (!solution_.converged) status_.counter("sets_capped").inc();
   out.probability = solution_.occupancy;
+  for (std::size_t k = 0; k < not_walkable_.size(); ++k)
+    if (not_walkable_[k]) out.probability[k] = 0;
   out.iterations = solution_.iterations;
   out.converged = solution_.converged;
 
-  pom::DetectionParams dp;
-  dp.threshold = room_.fusion().detection_threshold();
-  auto detections =
-      pom::extract_detections(out.probability, grid_.cells_x, grid_.cells_y, centres_, dp);
+  auto detections = detect(out.probability);
   if (!detections) {
     status_.add_error("room '" + room_.id() + "' detections: " + detections.error());
     return out;
   }
-  for (auto& d : *detections) out.detections.push_back({d, {}, {}});
+  for (auto& d : *detections) {
+    bool scored = true;
+    for (const auto& region : room_.floor_regions())
+      if (region.kind() == config::FloorRegion::NOT_SCORED && geometry::inside(region, d.position.x, d.position.y))
+        scored = false;
+    if (scored) {
+      out.detections.push_back({d, {}, {}});
+    } else {
+      status_.counter("detections_not_scored").inc();
+    }
+  }
   associate_tags(readings, out);
   return out;
+}
+
+Result<std::vector<pom::Detection>> RoomFusion::detect(std::span<const double> probability) const {
+  const auto& f = room_.fusion();
+  if (f.detection_rule() == config::Fusion::COMPONENTS) {
+    pom::DetectionParams dp;
+    dp.threshold = f.detection_threshold();
+    return pom::extract_detections(probability, grid_.cells_x, grid_.cells_y, centres_, dp);
+  }
+  return pom::extract_mass_peaks(probability, grid_.cells_x, grid_.cells_y, centres_,
+                                 {f.detection_radius(), f.detection_mass()});
 }
 
 // Each tag goes to at most one detection and each detection gets at most one

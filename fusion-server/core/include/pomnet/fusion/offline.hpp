@@ -6,8 +6,12 @@
 //
 // Inputs (the layout `pomnet sim` writes):
 //   masks_dir/<camera id>/<frame, 6 digits>.png   one mask per camera and frame,
-//       nonzero = foreground, the camera's POM view size (or its image size);
-//       a missing file means the camera is absent in that frame. The names
+//       nonzero = foreground, in the camera's POM view (its view size) or in
+//       its captured image (its image size: undistorted and scaled to the
+//       view as the edge does, geometry::ViewMapper; or only scaled, with
+//       image_masks_undistorted); a mask of any other size is an error
+//       naming the file. A missing file means the camera is absent in that
+//       frame. The names
 //       mask_<frame, 6 digits>.png, as `pomnet-edge-camera --write-masks`
 //       writes them, are read too, so edge masks can be re-solved offline
 //   frame_times  CSV "frame,time_ns": the capture time of every frame
@@ -29,6 +33,9 @@ struct OfflineInput {
   std::filesystem::path masks_dir;
   std::filesystem::path frame_times;
   std::filesystem::path uwb_log;  // empty: no UWB
+  // Image-size masks are already undistorted (a simulator's full-size
+  // masks) rather than in the raw captured image.
+  bool image_masks_undistorted = false;
 };
 
 struct OfflineSummary {

@@ -66,6 +66,11 @@ struct SetResult {
   std::vector<TaggedDetection> detections;
 };
 
+// The solver's geometry for a room: each camera's rectangles, view size and
+// valid-pixel region (from the undistortion and the camera's valid_mask),
+// and no rectangle for a cell that is not walkable. The room must be valid.
+Result<pom::Geometry> solver_geometry(const config::Room& room);
+
 struct FusionOptions {
   pom::SolverOptions solver;
   // Overrides of the room's fusion parameters (empty: the room's).
@@ -108,6 +113,8 @@ class RoomFusion {
   RoomFusion(const config::Room& room, dds::StatusRegistry& status, bool uwb_enabled,
              std::unique_ptr<pom::Solver> solver);
   SetResult solve(align::FrameSet<Mask>& set);
+  // The room's detection rule on a probability map.
+  Result<std::vector<pom::Detection>> detect(std::span<const double> probability) const;
   void associate_tags(const std::vector<align::TagReading>& readings, SetResult& result) const;
   void drop(const char* reason);
 
@@ -115,6 +122,7 @@ class RoomFusion {
   dds::StatusRegistry& status_;
   bool uwb_enabled_;
   geometry::Grid grid_;
+  std::vector<bool> not_walkable_;  // per cell
   std::vector<pom::Point2> centres_;
   std::vector<std::string> camera_ids_;
   std::vector<int> view_width_, view_height_, image_width_, image_height_;
