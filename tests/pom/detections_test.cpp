@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace pomnet::pom {
 namespace {
 
@@ -64,6 +66,70 @@ TEST(Detections, EmptyMapAndBadInput) {
   auto bad = extract_detections(p, 4, 3, c);
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error(), "detections: probability of cell 3 is not in [0, 1]");
+}
+
+// A person whose probability spreads over a 3 x 3 block of 0.25 m cells
+// (0.12 each, mass about 1.1): no cell passes 0.5, so the components rule
+// misses them; the mass rule finds them at the block's centre.
+TEST(MassPeaks, FindsAPersonWhoseProbabilitySpreads) {
+  const int nx = 20, ny = 16;
+  std::vector<Point2> c;
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) c.push_back({(ix + 0.5) * 0.25, (iy + 0.5) * 0.25});
+  std::vector<double> p(static_cast<std::size_t>(nx * ny), 0.001);
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) p[static_cast<std::size_t>((8 + dy) * nx + 5 + dx)] = 0.12;
+  p[static_cast<std::size_t>(3 * nx + 15)] = 0.97;  // a sharp person
+  auto components = extract_detections(p, nx, ny, c);
+  ASSERT_TRUE(components.ok());
+  EXPECT_EQ(components->size(), 1u) << "the spread person has no cell above 0.5";
+  auto peaks = extract_mass_peaks(p, nx, ny, c, {0.5, 0.5});
+  ASSERT_TRUE(peaks.ok()) << peaks.error();
+  ASSERT_EQ(peaks->size(), 2u);
+  // In the order of their seeds: the sharp one (0.97), then the spread
+  // one, at its block's centre (the mean shift leaves the block's first
+  // cell for its centre).
+  EXPECT_EQ((*peaks)[0].peak_cell, 3 * nx + 15);
+  EXPECT_NEAR((*peaks)[0].position.x, 15.5 * 0.25, 0.01);
+  EXPECT_NEAR((*peaks)[1].position.x, 5.5 * 0.25, 0.01);
+  EXPECT_NEAR((*peaks)[1].position.y, 8.5 * 0.25, 0.01);
+  EXPECT_GT((*peaks)[1].total_probability, 1.0);
+  EXPECT_EQ((*peaks)[1].peak_probability, 0.12);
+}
+
+// Two people 0.75 m apart: each peak uses up only its own cells, so the
+// second is still found; the background alone (mass under the least) is not.
+TEST(MassPeaks, NeighboursAreFoundAndBackgroundIsNot) {
+  const int nx = 16, ny = 8;
+  std::vector<Point2> c;
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) c.push_back({(ix + 0.5) * 0.25, (iy + 0.5) * 0.25});
+  std::vector<double> p(static_cast<std::size_t>(nx * ny), 0.01);
+  auto extract = [&] {
+    auto r = extract_mass_peaks(p, nx, ny, c, {0.5, 0.5});
+    EXPECT_TRUE(r.ok());
+    return r.ok() ? *r : std::vector<Detection>{};
+  };
+  EXPECT_TRUE(extract().empty()) << "a background of 0.01 over 13 cells is no one";
+  p[static_cast<std::size_t>(4 * nx + 5)] = 0.9;
+  p[static_cast<std::size_t>(4 * nx + 8)] = 0.8;
+  const auto two = extract();
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].peak_cell, 4 * nx + 5);
+  EXPECT_EQ(two[1].peak_cell, 4 * nx + 8);
+}
+
+TEST(MassPeaks, BadInput) {
+  const auto c = centres(4, 3);
+  std::vector<double> p(12, 0.0);
+  EXPECT_FALSE(extract_mass_peaks(p, 4, 3, c, {0.0, 0.5}).ok());
+  EXPECT_FALSE(extract_mass_peaks(p, 4, 3, c, {0.5, -1}).ok());
+  p[3] = std::nan("");
+  EXPECT_FALSE(extract_mass_peaks(p, 4, 3, c).ok());
+  EXPECT_FALSE(extract_mass_peaks(std::vector<double>(5, 0.0), 4, 3, c).ok());
+  auto none = extract_mass_peaks(std::vector<double>(12, 0.0), 4, 3, c);
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
 }
 
 }  // namespace
