@@ -1,8 +1,11 @@
 add_library(pomnet_tool_headers INTERFACE)
 target_include_directories(pomnet_tool_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
+# Shared by calibrate and import: changing a camera block of a room file.
+add_subdirectory(room_edit)
+
 # One library per subcommand, listed in include/pomnet/tools/command_list.inc.
-set(POMNET_COMMANDS demo pom import sim eval record replay info doctor)
+set(POMNET_COMMANDS demo pom import calibrate sim eval record replay info doctor)
 foreach(cmd IN LISTS POMNET_COMMANDS)
   add_subdirectory(${cmd})
 endforeach()

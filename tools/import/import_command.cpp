@@ -1,26 +1,37 @@
-// pomnet import: between room descriptions and the reference POM format.
+// pomnet import: between room descriptions and the reference POM format, and
+// calibrations of other tools into a room.
 //   --room R --write-pom F   export the room's computed rectangles as a .pom
 //   --pom F [--room R]       summarise a .pom; with a room, compare rectangles
+//   --calibration F [--calibration F2] --room R --camera ID
+//                            read an OpenCV YAML/XML/JSON calibration into a camera
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include <opencv2/calib3d.hpp>
+
+#include "calibration_file.hpp"
 #include "pomnet/config/room.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/pom_file.hpp"
 #include "pomnet/tools/commands.hpp"
+#include "pomnet/tools/room_edit.hpp"
 
 namespace pomnet::tools {
 namespace {
 
 constexpr const char* kHelp = R"(usage: pomnet import --room ROOM.textproto --write-pom OUT.pom [options]
        pomnet import --pom FILE.pom [--room ROOM.textproto]
+       pomnet import --calibration FILE [--calibration FILE2] --room ROOM.textproto --camera ID [options]
 
 Converts between pomnet room descriptions and the original POM program's
-.pom configuration format.
+.pom configuration format, and reads calibrations made by other tools into a
+camera of a room.
 
   --room FILE               room description (protobuf text format)
   --write-pom FILE          write the room's POM rectangles (computed from the
@@ -33,9 +44,35 @@ Converts between pomnet room descriptions and the original POM program's
   --process FIRST COUNT     PROCESS line of the written file (default: none)
   --pom FILE                read a .pom file and print a summary; with --room,
                             also compare its rectangles with the room's
+
+  --calibration FILE        an OpenCV FileStorage calibration (YAML, XML or
+                            JSON) to write into camera ID of --room; give it
+                            twice for a pair of files, e.g. EPFL / Wildtrack's
+                            intr_<cam>.xml (intrinsics) + extr_<cam>.xml (pose).
+                            Keys read (top level, first alias found):
+                              camera_matrix | cameraMatrix | K      3x3
+                              distortion_coefficients | distCoeffs |
+                                dist_coeffs | D | dist              OpenCV order
+                              rvec (Rodrigues) | R (3x3), with tvec | t | T:
+                                room -> camera, as cv::solvePnP gives
+                              image_width + image_height | width + height
+                            as OpenCV matrices, nested or flat lists, or
+                            strings of numbers. What the files give replaces
+                            the camera's; the rest is kept (a camera matrix
+                            without distortion clears the distortion).
+  --camera ID               the camera to change; its block must exist
+  --unit mm|cm|m            unit of the files' translation (default m); it is
+                            scaled to metres (Wildtrack's tvec is in cm)
+  --image-size WxH          the calibrated image size, when the files do not
+                            give it (default: the camera's image_width/height)
+  --dry-run                 print the changed camera, do not write the room
+  The room file is rewritten (protobuf text format) only when the changed room
+  validates; comments and layout are not kept: the previous file stays as
+  ROOM.textproto.bak.
+
   -h, --help                this text
 
-Exit codes: 0 done, 1 bad input (the message names file and line), 2 bad usage.
+Exit codes: 0 done, 1 bad input (the message names file and line or key), 2 bad usage.
 )";
 
 struct Options {
@@ -46,6 +83,11 @@ struct Options {
   std::string result_format = "proba-f%f.dat";
   std::string result_view_format;
   std::optional<PomProcess> process;
+  std::vector<std::string> calibration;
+  std::string camera;
+  double unit = 1;  // metres per unit of the files' translation
+  std::optional<std::pair<int, int>> image_size;
+  bool dry_run = false;
 };
 
 int usage_error(const std::string& message) {
@@ -123,40 +165,67 @@ int compare(const PomFile& pom, const config::Room& room) {
   return 0;
 }
 
-}  // namespace
-
-int run_import(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    }
-    const bool takes_value = arg == "--room" || arg == "--write-pom" || arg == "--pom" ||
-                             arg == "--input-view-format" || arg == "--result-format" ||
-                             arg == "--result-view-format";
-    if (takes_value) {
-      if (i + 1 >= argc) return usage_error(std::string(arg) + " needs a value");
-      const char* v = argv[++i];
-      if (arg == "--room") options.room = v;
-      if (arg == "--write-pom") options.write_pom = v;
-      if (arg == "--pom") options.pom = v;
-      if (arg == "--input-view-format") options.input_view_format = v;
-      if (arg == "--result-format") options.result_format = v;
-      if (arg == "--result-view-format") options.result_view_format = v;
-    } else if (arg == "--process") {
-      if (i + 2 >= argc) return usage_error("--process needs FIRST and COUNT");
-      const auto first = to_int(argv[++i]);
-      const auto count = to_int(argv[++i]);
-      if (!first || !count || *count < 0) return usage_error("--process needs two integers");
-      options.process = PomProcess{*first, *count};
-    } else {
-      return usage_error("unknown option '" + std::string(arg) + "'");
-    }
+int import_calibration(const Options& options) {
+  auto cal = read_calibration(options.calibration);
+  if (!cal) {
+    std::fprintf(stderr, "%s\n", cal.error().c_str());
+    return 1;
   }
-  if (options.pom.empty() == options.write_pom.empty())
-    return usage_error("give exactly one of --write-pom and --pom");
+  for (const auto& note : cal->notes) std::fprintf(stderr, "warning: %s\n", note.c_str());
+  auto edit = open_room_camera(options.room, options.camera);
+  if (!edit) {
+    std::fprintf(stderr, "%s\n", edit.error().c_str());
+    return 1;
+  }
+  auto& camera = edit->camera();
+  const std::string who = options.room + ": camera \"" + options.camera + "\"";
+  // The image size the calibration belongs to.
+  if (cal->image_size && options.image_size &&
+      (cal->image_size->width != options.image_size->first ||
+       cal->image_size->height != options.image_size->second)) {
+    std::fprintf(
+        stderr,
+        "pomnet import: the calibration files give the image size %dx%d, --image-size %dx%d\n",
+        cal->image_size->width, cal->image_size->height, options.image_size->first,
+        options.image_size->second);
+    return 1;
+  }
+  if (cal->image_size) {
+    set_image_size(camera, *cal->image_size);
+  } else if (options.image_size) {
+    set_image_size(camera, {options.image_size->first, options.image_size->second});
+  } else if (!camera.has_image_width() || !camera.has_image_height()) {
+    std::fprintf(stderr,
+                 "%s has no image_width/image_height and the calibration files give none: pass "
+                 "--image-size WxH\n",
+                 who.c_str());
+    return 1;
+  }
+  if (cal->K) {
+    set_intrinsics(camera, cv::Mat(*cal->K),
+                   cal->distortion ? cv::Mat(*cal->distortion, true) : cv::Mat());
+    if (!cal->distortion)
+      std::printf("no distortion in the calibration files: camera \"%s\" has none now\n",
+                  options.camera.c_str());
+  }
+  if (cal->rvec) {
+    const cv::Vec3d t = *cal->tvec * options.unit;
+    set_pose(camera, *cal->rvec, t);
+    cv::Matx33d R;
+    cv::Rodrigues(*cal->rvec, R);
+    const cv::Vec3d c = -(R.t() * t);
+    std::printf("camera centre in the room: (%.4f, %.4f, %.4f) m (tvec scaled by %g to metres)\n",
+                c[0], c[1], c[2], options.unit);
+  }
+  if (Status s = finish_room_edit(*edit, options.dry_run, "pomnet import --calibration"); !s) {
+    std::fprintf(stderr, "%s\n", s.message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int run(const Options& options) {
+  if (!options.calibration.empty()) return import_calibration(options);
 
   std::optional<config::Room> room;
   if (!options.room.empty()) {
@@ -196,6 +265,79 @@ int run_import(int argc, char** argv) {
   }
   print_summary(*pom, options.pom);
   return room ? compare(*pom, *room) : 0;
+}
+
+}  // namespace
+
+int run_import(int argc, char** argv) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    const bool takes_value = arg == "--room" || arg == "--write-pom" || arg == "--pom" ||
+                             arg == "--input-view-format" || arg == "--result-format" ||
+                             arg == "--result-view-format" || arg == "--calibration" ||
+                             arg == "--camera" || arg == "--unit" || arg == "--image-size";
+    if (takes_value) {
+      if (i + 1 >= argc) return usage_error(std::string(arg) + " needs a value");
+      const char* v = argv[++i];
+      if (arg == "--room") options.room = v;
+      if (arg == "--write-pom") options.write_pom = v;
+      if (arg == "--pom") options.pom = v;
+      if (arg == "--input-view-format") options.input_view_format = v;
+      if (arg == "--result-format") options.result_format = v;
+      if (arg == "--result-view-format") options.result_view_format = v;
+      if (arg == "--calibration") options.calibration.emplace_back(v);
+      if (arg == "--camera") options.camera = v;
+      if (arg == "--unit") {
+        const std::string_view u = v;
+        options.unit = u == "m" ? 1 : u == "cm" ? 0.01 : u == "mm" ? 0.001 : 0;
+        if (options.unit == 0) return usage_error("--unit is mm, cm or m, got '" + std::string(u) + "'");
+      }
+      if (arg == "--image-size") {
+        const std::string sz = v;
+        const auto x = sz.find_first_of("xX");
+        const auto w = x == std::string::npos ? std::nullopt : to_int(sz.substr(0, x).c_str());
+        const auto h = x == std::string::npos ? std::nullopt : to_int(sz.substr(x + 1).c_str());
+        if (!w || !h || *w <= 0 || *h <= 0)
+          return usage_error("--image-size needs WxH, e.g. 1920x1080, got '" + sz + "'");
+        options.image_size = std::pair{*w, *h};
+      }
+    } else if (arg == "--dry-run") {
+      options.dry_run = true;
+    } else if (arg == "--process") {
+      if (i + 2 >= argc) return usage_error("--process needs FIRST and COUNT");
+      const auto first = to_int(argv[++i]);
+      const auto count = to_int(argv[++i]);
+      if (!first || !count || *count < 0) return usage_error("--process needs two integers");
+      options.process = PomProcess{*first, *count};
+    } else {
+      return usage_error("unknown option '" + std::string(arg) + "'");
+    }
+  }
+  const int modes =
+      !options.pom.empty() + !options.write_pom.empty() + !options.calibration.empty();
+  if (modes != 1) return usage_error("give exactly one of --write-pom, --pom and --calibration");
+  if (!options.calibration.empty()) {
+    if (options.calibration.size() > 2)
+      return usage_error("--calibration at most twice (intrinsics + extrinsics)");
+    if (options.room.empty()) return usage_error("--calibration needs --room");
+    if (options.camera.empty()) return usage_error("--calibration needs --camera");
+  } else if (!options.camera.empty() || options.unit != 1 || options.image_size ||
+             options.dry_run) {
+    return usage_error("--camera, --unit, --image-size and --dry-run go with --calibration");
+  }
+  // Nothing may escape as an exception (an abort, exit 134): say what failed.
+  try {
+    return run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pomnet import: %s: %s\n",
+                 options.room.empty() ? options.pom.c_str() : options.room.c_str(), e.what());
+    return 1;
+  }
 }
 
 }  // namespace pomnet::tools
