@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -25,6 +26,7 @@
 #include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
 #include "pomnet/geometry.hpp"
+#include "pomnet/geometry/view_mapper.hpp"
 #include "pomnet/pom/solver.hpp"
 #include "pomnet/pom_file.hpp"
 
@@ -122,7 +124,7 @@ bool reference_scene(Scene& s) {
     return false;
   }
   s.name = "(a) reference test.pom, 2 cameras 160x120, 1332 locations, frames 160-189";
-  s.geometry = {pom->view_width, pom->view_height, pom->nb_locations, pom->rectangles};
+  s.geometry = {pom->view_width, pom->view_height, pom->nb_locations, pom->rectangles, {}};
   if (pom->proba_ignored) s.params.proba_ignored = *pom->proba_ignored;
   for (int f = 160; f < 190; ++f) {
     std::vector<std::vector<float>> cams;
@@ -147,7 +149,7 @@ bool reference_scene(Scene& s) {
   return true;
 }
 
-bool generated_scene(Scene& s, int frames, int view_w, int view_h) {
+bool generated_scene(Scene& s, int frames, int view_w, int view_h, double k1) {
   const fs::path path = fs::path(POMNET_SOURCE_DIR) / "deploy/rooms/paper-room.textproto";
   auto room = config::load_room(path);
   if (!room) {
@@ -157,6 +159,10 @@ bool generated_scene(Scene& s, int frames, int view_w, int view_h) {
   for (auto& cam : *room->mutable_cameras()) {
     cam.set_view_width(view_w);
     cam.set_view_height(view_h);
+    if (k1 != 0) {
+      cam.clear_distortion();
+      for (double d : {k1, 0.0, 0.0, 0.0, 0.0}) cam.add_distortion(d);
+    }
   }
   auto cameras = geometry::cameras_from_config(*room);
   if (!cameras) {
@@ -170,10 +176,19 @@ bool generated_scene(Scene& s, int frames, int view_w, int view_h) {
   s.geometry.nb_cells = grid.count();
   s.geometry.rectangles = geometry::pom_rectangles(*cameras, grid, person);
   const int nc = static_cast<int>(cameras->size());
+  double evidence = 0;
+  for (const auto& cam : *cameras) {
+    auto valid = geometry::valid_view_region(cam, true);
+    evidence += valid->empty() ? 1.0
+                               : static_cast<double>(std::count(valid->begin(), valid->end(), std::uint8_t{1})) /
+                                     static_cast<double>(valid->size());
+    s.geometry.camera_views.push_back(pom::CameraView{view_w, view_h, std::move(valid).value()});
+  }
   char name[256];
   std::snprintf(name, sizeof name,
-                "(b) generated paper room, %d cameras %dx%d, %d locations (%dx%d cells of %.0f cm), 3 people, 1 %% noise",
-                nc, view_w, view_h, grid.count(), grid.cells_x, grid.cells_y, grid.cell_size * 100);
+                "(b) generated paper room, %d cameras %dx%d, %d locations (%dx%d cells of %.0f cm), 3 people, 1 %% noise, "
+                "%.1f %% of the views evidence",
+                nc, view_w, view_h, grid.count(), grid.cells_x, grid.cells_y, grid.cell_size * 100, 100 * evidence / nc);
   s.name = name;
   const double sx = grid.cells_x * grid.cell_size, sy = grid.cells_y * grid.cell_size;
   std::mt19937 rng(42);
@@ -282,15 +297,18 @@ int main(int argc, char** argv) {
   bool naive = true;
   int repeats = 3;
   int view_w = 640, view_h = 480;
+  double k1 = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::printf(
-          "usage: bench_pom [--frames N] [--naive-frames N] [--repeat R] [--view WxH] [--fast-only]\n"
+          "usage: bench_pom [--frames N] [--naive-frames N] [--repeat R] [--view WxH] [--k1 K] [--fast-only]\n"
           "  --frames N        frames of the generated room (b) for fast (default 30)\n"
           "  --naive-frames N  how many of them naive solves, once each (default 10; ~1-2 s each)\n"
           "  --repeat R        solves of each frame by fast, and by naive on (a) (default 3)\n"
           "  --view WxH        POM view size of the generated room (b) (default 640x480)\n"
+          "  --k1 K            give (b)'s cameras this radial distortion instead of theirs (e.g. 0.3:\n"
+          "                    blank undistorted corners, so each view has a valid-pixel mask)\n"
           "  --fast-only       time the fast solver only (no ratios, no ratio verdicts)\n"
           "Times are per frame: the solving thread's CPU time and wall time, medians and\n"
           "p90 over every solve, and the median over frames of each frame's fastest solve\n"
@@ -309,6 +327,13 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench_pom: --view wants WxH, e.g. 320x240, not '%s'\n", argv[i]);
         return 2;
       }
+    } else if (a == "--k1" && i + 1 < argc) {
+      char* end = nullptr;
+      k1 = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !std::isfinite(k1)) {
+        std::fprintf(stderr, "bench_pom: --k1 wants a number, not '%s'\n", argv[i]);
+        return 2;
+      }
     } else if (a == "--fast-only") {
       naive = false;
     } else {
@@ -316,7 +341,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const bool simd = pom::Solver::create(pom::Geometry{1, 1, 1, {{PomRect::not_visible()}}}, {}).value()->uses_simd();
+  const bool simd = pom::Solver::create(pom::Geometry{1, 1, 1, {{PomRect::not_visible()}}, {}}, {}).value()->uses_simd();
   std::printf("bench_pom: fast kernels %s, one thread; load average at start: %s\n",
               simd ? "AVX-512 (double)" : "scalar (no AVX-512)", load_average().c_str());
   bool ok = true;
@@ -329,7 +354,7 @@ int main(int argc, char** argv) {
     }
   }
   Scene b;
-  if (generated_scene(b, frames_b, view_w, view_h)) {
+  if (generated_scene(b, frames_b, view_w, view_h, k1)) {
     const Comparison c = compare(b, naive ? naive_frames_b : 0, 1, repeats);
     if (c.with_naive) {
       verdict("fast >= 20x naive on (b), cpu medians (naive solved once per frame)", c.cpu_ratio >= 20, ok);

@@ -1,6 +1,7 @@
 // pomnet-fusion-server: aligns cameras and UWB by capture time, solves POM
 // with the UWB term and publishes occupancy maps and detections, for one or
 // more rooms; or, with --offline, does the same on files without DDS.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdint>
@@ -202,7 +203,29 @@ std::optional<std::vector<pomnet::config::Room>> load_rooms(const std::vector<st
   return rooms;
 }
 
+// One line per camera whose view is partly no evidence (blank after the
+// undistortion, or outside its valid_mask), so that it is never a surprise.
+std::vector<std::string> evidence_notes(const pomnet::config::Room& room) {
+  std::vector<std::string> notes;
+  auto g = pomnet::fusion::solver_geometry(room);
+  if (!g) return notes;  // RoomFusion::create reports it
+  for (int c = 0; c < g->nb_cameras(); ++c) {
+    const std::uint8_t* valid = g->valid(c);
+    if (valid == nullptr) continue;
+    const std::size_t wh = static_cast<std::size_t>(g->width(c)) * g->height(c);
+    const double share = static_cast<double>(std::count(valid, valid + wh, std::uint8_t{1})) / static_cast<double>(wh);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "room '%s' camera '%s': %.1f %% of the view is evidence (the rest is blank after "
+                  "undistortion or outside its valid_mask)",
+                  room.id().c_str(), room.cameras(c).id().c_str(), 100 * share);
+    notes.emplace_back(line);
+  }
+  return notes;
+}
+
 int run_offline(const Args& a, const pomnet::config::Room& room) {
+  for (const auto& note : evidence_notes(room)) std::printf("%s\n", note.c_str());
   pomnet::fusion::OfflineInput input;
   const std::filesystem::path sim(a.sim_dir);
   input.masks_dir = !a.masks.empty() ? std::filesystem::path(a.masks) : sim / "masks";
@@ -262,6 +285,8 @@ int main(int argc, char** argv) {
   }
 
   pomnet::dds::init_logging("fusion-server", args.log_level);
+  for (const auto& room : *rooms)
+    for (const auto& note : evidence_notes(room)) spdlog::info("{}", note);
   auto& stop = pomnet::dds::ShutdownSignal::install();
   // Named after the node, so `pomnet doctor` can tell a primary from a standby.
   if (args.participant.name.empty()) args.participant.name = args.server.node_prefix;

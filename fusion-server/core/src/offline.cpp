@@ -119,16 +119,16 @@ Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input
     for (std::size_t c = 0; c < fusion.cameras().size(); ++c) {
       const auto& camera = fusion.cameras()[c];
       const auto dir = input.masks_dir / camera;
+      // (Looked for before reading: OpenCV warns on stderr of every file it
+      // cannot open, and a camera's warm-up frames have none.)
       auto path = dir / mask_name(f.frame);
-      cv::Mat mask = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-      if (mask.empty()) {
-        path = dir / ("mask_" + mask_name(f.frame));
-        mask = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-      }
-      if (mask.empty()) {
+      if (!std::filesystem::exists(path)) path = dir / ("mask_" + mask_name(f.frame));
+      if (!std::filesystem::exists(path)) {
         ++summary.missing_masks;
         continue;
       }
+      cv::Mat mask = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+      if (mask.empty()) return Status::error(path.string() + ": not an image OpenCV can read");
       const geometry::ViewMapper& mapper = mappers[c];
       if (mask.size() == mapper.image_size() && mask.size() != mapper.view_size() && !input.image_masks_undistorted) {
         mask = mapper.mask_to_view(mask);
