@@ -63,11 +63,9 @@ target_compile_definitions(test_deploy_standby PRIVATE
   POMNET_ROOM_PUBLISHER="$<TARGET_FILE:deploy_room_publisher>")
 add_dependencies(test_deploy_standby pomnet pomnet-fusion-server deploy_room_publisher)
 
-# The installed discovery-server unit's KillSignal ends fast-discovery-server
-# cleanly (exit 0, no shared-memory segments left). Port 12811 + pid-free:
-# only this test uses it.
+# The discovery-server unit's KillSignal ends fast-discovery-server cleanly
+# (exit 0, no shared-memory segments left). Port 12811: only this test uses it.
 add_test(NAME DeployInstall.DiscoveryServerUnitStopsCleanly
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/discovery_server_stop.sh
-          ${CMAKE_CURRENT_BINARY_DIR}/install-check/lib/systemd/system/pomnet-discovery-server@.service 12811)
-set_tests_properties(DeployInstall.DiscoveryServerUnitStopsCleanly PROPERTIES
-  DEPENDS DeployInstall.InstallTreeAndUnits SKIP_RETURN_CODE 77 TIMEOUT 60)
+          ${CMAKE_SOURCE_DIR}/deploy/systemd/pomnet-discovery-server@.service.in 12811)
+set_tests_properties(DeployInstall.DiscoveryServerUnitStopsCleanly PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
