@@ -211,6 +211,46 @@ TEST(Mcap, TruncatedAnywhereKeepsEveryCompleteChunk) {
   }
 }
 
+// With chunk_duration, a writer that stops without closing (killed) leaves
+// on disk every message but those of the last chunk_duration of log time,
+// however large chunk_size is; a quiet input's open chunk is written once it
+// is that old.
+TEST(Mcap, ChunkDurationBoundsWhatAKilledWriterLoses) {
+  BufferSink sink;
+  WriterOptions o = options(Compression::kZstd, 64u << 20);
+  o.chunk_duration_ns = 1'000'000'000;
+  Writer w(sink, o);
+  const auto schema = w.add_schema(Schema{0, "pomnet::A", "omgidl", "module pomnet { struct A { long x; }; };"});
+  const auto channel = w.add_channel(Channel{0, schema, "a", "cdr", {}});
+  constexpr std::uint64_t kStep = 40'000'000;  // 25 messages a second
+  const std::uint64_t t0 = 5'000'000'000;
+  for (std::uint64_t i = 0; i < 250; ++i)  // 10 s
+    ASSERT_TRUE(w.write(channel, static_cast<std::uint32_t>(i), t0 + i * kStep, t0 + i * kStep,
+                        reinterpret_cast<const std::uint8_t*>("abcdefgh"), 8).ok());
+  auto killed = read(sink.data());  // no close(): as a killed recorder leaves it
+  ASSERT_TRUE(killed.ok()) << killed.error();
+  EXPECT_GE(killed->messages.size(), 250u - 26u) << "more than 1 s of messages lost";
+  for (const auto& ci : killed->chunk_indexes)
+    EXPECT_LE(ci.message_end_time - ci.message_start_time, o.chunk_duration_ns);
+  // The input goes quiet: the open chunk is written when it is 1 s old.
+  const std::uint64_t last = t0 + 249 * kStep;
+  const auto before = read(sink.data())->messages.size();
+  ASSERT_TRUE(w.flush_chunk_older_than_duration(last + kStep).ok());
+  EXPECT_EQ(read(sink.data())->messages.size(), before) << "a young chunk stays open";
+  const std::uint64_t open_since = t0 + before * kStep;
+  ASSERT_TRUE(w.flush_chunk_older_than_duration(open_since + o.chunk_duration_ns).ok());
+  EXPECT_EQ(read(sink.data())->messages.size(), 250u);
+  // Without the duration the one 64 MB chunk is still open: everything lost.
+  BufferSink sink2;
+  Writer w2(sink2, options(Compression::kZstd, 64u << 20));
+  const auto schema2 = w2.add_schema(Schema{0, "pomnet::A", "omgidl", "module pomnet { struct A { long x; }; };"});
+  const auto channel2 = w2.add_channel(Channel{0, schema2, "a", "cdr", {}});
+  for (std::uint64_t i = 0; i < 250; ++i)
+    ASSERT_TRUE(w2.write(channel2, static_cast<std::uint32_t>(i), t0 + i * kStep, t0 + i * kStep,
+                         reinterpret_cast<const std::uint8_t*>("abcdefgh"), 8).ok());
+  EXPECT_EQ(read(sink2.data())->messages.size(), 0u);
+}
+
 TEST(Mcap, TruncationRefusedWhenRecoveryIsOff) {
   auto w = write_file(Compression::kNone, 1024, 50);
   auto f = read(w.bytes.data(), w.bytes.size() - 3, ReadOptions{true, false});

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -186,6 +187,58 @@ TEST(RecordDds, KilledRecorderLeavesARecoverableFile) {
   ChildProcess info({POMNET_EXE, "info", out.string()}, (dir / "info.log").string());
   EXPECT_EQ(info.wait_for_exit(30s), 0) << info.log();
   EXPECT_NE(info.log().find("recovered"), std::string::npos) << info.log();
+}
+
+// A recorder killed with SIGKILL (or a power cut) loses at most about
+// --chunk-duration (default 1 s) of messages, even with chunks far larger
+// than the recording; without the duration limit it loses the whole open
+// chunk. Silhouettes are published every 10 ms for 3 s and the recorder is
+// killed at once after the last.
+TEST(RecordDds, KilledRecorderLosesAtMostTheChunkDuration) {
+  const auto dir = temp_dir("killed-duration");
+  constexpr int kN = 300;
+  constexpr int kPerSecond = 100;
+  auto record_and_kill = [&](const fs::path& out, int domain, std::vector<std::string> extra) {
+    ChildProcess rec(recorder_args(out, domain, std::move(extra)), (dir / (out.stem().string() + ".log")).string());
+    EXPECT_TRUE(rec.started());
+    dds::ParticipantOptions po;
+    po.domain_id = domain;
+    po.profile_file = kProfile;
+    dds::Participant participant(po);
+    dds::WriterOptions wo;
+    wo.partitions = {dds::partition_for_room("lab")};
+    dds::Writer<pomnet::Silhouette> sil(participant, wo);
+    EXPECT_TRUE(sil.wait_for_matched(1, 20s)) << "recorder did not match silhouettes";
+    std::this_thread::sleep_for(500ms);  // the first volatile samples after a match can be lost
+    auto next = std::chrono::steady_clock::now();
+    for (int i = 0; i < kN; ++i) {
+      EXPECT_TRUE(sil.write(make_silhouette(static_cast<std::uint64_t>(i))));
+      next += std::chrono::milliseconds(1000 / kPerSecond);
+      std::this_thread::sleep_until(next);
+    }
+    rec.signal(SIGKILL);
+    EXPECT_EQ(rec.wait_for_exit(10s), 128 + SIGKILL);
+    auto f = mcap::read_file(out.string());
+    EXPECT_TRUE(f.ok()) << f.error();
+    std::set<std::uint64_t> frames;
+    if (f.ok()) {
+      for (const auto& m : f->messages) {
+        pomnet::Silhouette s;
+        if (record::from_cdr(m.data, s)) frames.insert(s.frame_number());
+      }
+    }
+    return frames;
+  };
+  const auto kept = record_and_kill(dir / "bounded.mcap", unique_domain(8), {});
+  // Every frame older than 1 s (plus 10 % for the writer's 50 ms poll and
+  // the kill itself) before the kill is on disk.
+  const int lost_at_most = kPerSecond * 11 / 10;
+  for (int i = 0; i < kN - lost_at_most; ++i) EXPECT_TRUE(kept.count(static_cast<std::uint64_t>(i))) << "frame " << i << " lost";
+  std::printf("default --chunk-duration 1: %zu of %d frames on disk after SIGKILL\n", kept.size(), kN);
+  // Without the duration, the 4 MB chunk never closes: everything is lost.
+  const auto unbounded = record_and_kill(dir / "unbounded.mcap", unique_domain(9), {"--chunk-duration", "0"});
+  EXPECT_LT(unbounded.size(), static_cast<std::size_t>(kN - lost_at_most)) << "the test would not see the loss";
+  std::printf("--chunk-duration 0: %zu of %d frames on disk after SIGKILL\n", unbounded.size(), kN);
 }
 
 TEST(RecordDds, InfoOnCorruptFilesFailsWithAMessage) {

@@ -39,6 +39,7 @@ struct Options {
   std::vector<std::string> rooms{"*"};
   mcap::Compression compression = mcap::Compression::kZstd;
   std::size_t chunk_size = 4u << 20;
+  std::int64_t chunk_duration_ns = 1'000'000'000;
   std::uint64_t split_bytes = 0;
   std::int64_t split_ns = 0;
   double duration_s = 0;
@@ -87,6 +88,14 @@ OptionParser make_parser(Options& o) {
   p.value("--chunk-size", "KB", "uncompressed chunk size (default 4096)", [&o](const std::string& v) {
     o.chunk_size = static_cast<std::size_t>(record::parse_number("--chunk-size", v, OptionParser::kPositive) * 1024);
   });
+  p.value("--chunk-duration", "S",
+          "also end a chunk once it holds S seconds of messages (default 1), and\n"
+          "sync the file then: a recorder killed (or a power cut) loses at most\n"
+          "about S seconds; 0 = only by size",
+          [&o](const std::string& v) {
+            const double s = record::parse_number("--chunk-duration", v, OptionParser::kNonNegative);
+            o.chunk_duration_ns = seconds_to_ns(s);
+          });
   p.value("--split-size", "MB", "start a new file when this one reaches MB", [&o](const std::string& v) {
     o.split_bytes =
         static_cast<std::uint64_t>(record::parse_number("--split-size", v, OptionParser::kPositive) * 1024 * 1024);
@@ -183,6 +192,9 @@ class Output {
     schemas_.clear();
     return s;
   }
+  // Ends the open chunk when it holds chunk_duration of messages by `now`
+  // (log time), for when samples stop coming.
+  Status flush_old_chunk(std::uint64_t now) { return writer_ ? writer_->flush_chunk_older_than_duration(now) : Status{}; }
   // Call open_if_none() at start so that an idle recording still leaves a file.
   Status open_if_none(std::uint64_t now) { return writer_ ? Status{} : open_next(now); }
   const std::vector<std::string>& files() const { return files_; }
@@ -252,6 +264,7 @@ class Output {
     mcap::WriterOptions wo;
     wo.compression = options_.compression;
     wo.chunk_size = options_.chunk_size;
+    wo.chunk_duration_ns = static_cast<std::uint64_t>(options_.chunk_duration_ns);
     wo.library = "pomnet record";
     writer_ = std::make_unique<mcap::Writer>(sink_, wo);
     file_start_ = start;
@@ -401,6 +414,13 @@ int run_record(int argc, char** argv) {
         written.inc();
       }
       batch.clear();
+      if (write_error.empty()) {
+        if (auto s = output.flush_old_chunk(static_cast<std::uint64_t>(SystemClock::instance().now_ns())); !s.ok()) {
+          write_error = s.message;
+          write_errors.inc();
+          registry.add_error(s.message);
+        }
+      }
       if (!write_error.empty() || stopping) break;
       const auto now = std::chrono::steady_clock::now();
       if (stop.stop_requested() ||

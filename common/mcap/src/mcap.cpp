@@ -259,7 +259,12 @@ Status FileSink::write(const std::uint8_t* data, std::size_t size) {
   return {};
 }
 
-Status FileSink::flush() { return {}; }  // write(2) already hands the bytes to the kernel
+Status FileSink::flush() {
+  if (fd_ < 0) return {};
+  if (::fdatasync(fd_) != 0 && errno != EINVAL)  // (EINVAL: a pipe or the like, which has nothing to sync)
+    return Status::error("fdatasync of " + path_ + " failed: " + std::strerror(errno));
+  return {};
+}
 
 Status FileSink::close() {
   if (fd_ < 0) return {};
@@ -363,7 +368,18 @@ Status Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint
   chunk_index_entries_[channel_id].emplace_back(log_time, offset_in_chunk);
   ++chunk_message_count_;
   if (chunk_.size() >= options_.chunk_size) return flush_chunk();
+  if (options_.chunk_duration_ns > 0 && chunk_end_ - chunk_start_ >= options_.chunk_duration_ns) {
+    if (auto s = flush_chunk(); !s.ok()) return s;
+    return status_ = sink_.flush();
+  }
   return {};
+}
+
+Status Writer::flush_chunk_older_than_duration(std::uint64_t now) {
+  if (closed_ || !chunk_has_messages_ || options_.chunk_duration_ns == 0) return status_;
+  if (now < chunk_start_ || now - chunk_start_ < options_.chunk_duration_ns) return status_;
+  if (auto s = flush_chunk(); !s.ok()) return s;
+  return status_ = sink_.flush();
 }
 
 Status Writer::flush_chunk() {

@@ -145,7 +145,8 @@ class BufferSink final : public Sink {
 
 // A file, written with write(2) so that errors (ENOSPC) are seen at once and
 // a killed writer leaves every complete chunk on disk. A failed write is cut
-// back (ftruncate) to the end of the last whole write.
+// back (ftruncate) to the end of the last whole write. flush() is
+// fdatasync(2): what was written survives a power cut too.
 class FileSink final : public Sink {
  public:
   FileSink() = default;
@@ -167,6 +168,10 @@ class FileSink final : public Sink {
 struct WriterOptions {
   Compression compression = Compression::kZstd;
   std::size_t chunk_size = 4u << 20;  // uncompressed bytes per chunk, at least
+  // A chunk is also written out once its messages span this much log time
+  // (0: no limit), and the sink flushed after it, so that a writer killed
+  // (or a machine losing power) loses at most about this much.
+  std::uint64_t chunk_duration_ns = 0;
   int zstd_level = 3;
   std::string profile;  // Header.profile ("" : no well-known profile)
   std::string library = "pomnet-mcap";
@@ -190,6 +195,9 @@ class Writer {
                std::uint64_t publish_time, const std::uint8_t* data, std::size_t size);
   // Writes the open chunk (if any) now.
   Status flush_chunk();
+  // Writes the open chunk when its first message is chunk_duration_ns or
+  // more of log time before `now` (for a caller whose input went quiet).
+  Status flush_chunk_older_than_duration(std::uint64_t now);
   // Flushes the last chunk, writes DataEnd, summary, summary offsets, footer
   // and magic. Idempotent. After an earlier write error it still tries to end
   // the file so that it stays readable.
