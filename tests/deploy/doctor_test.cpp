@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <regex>
@@ -126,6 +127,63 @@ TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
   EXPECT_GT(std::stod(m[1]), 5.0) << out;
 
   reporter.stop();
+  EXPECT_EQ(server.stop(3s).value_or(-1), 0) << server.log();
+  std::filesystem::remove(server_log);
+  std::filesystem::remove(doctor_log);
+}
+
+// A box whose clock is off: its heartbeats carry send times in its own
+// clock. Two reporters with clocks 250 ms ahead and 120 ms behind this host
+// (what a camera box without NTP looks like) and the fusion server (this
+// host's clock): doctor --json gives each node's offset within 20 ms and
+// warns about the skewed ones only; the unskewed server is within 5 ms.
+class ShiftedClock final : public Clock {
+ public:
+  explicit ShiftedClock(TimeNs shift) : shift_(shift) {}
+  TimeNs now_ns() const override { return SystemClock::instance().now_ns() + shift_; }
+  void sleep_until(TimeNs t) override { SystemClock::instance().sleep_until(t - shift_); }
+
+ private:
+  TimeNs shift_;
+};
+
+TEST(Doctor, ReportsEachNodesClockOffsetAndWarnsAboutSkewedOnes) {
+  const int domain = doctor_domain();
+  const std::string server_log = temp_path("doctor-clock-fusion.log"), doctor_log = temp_path("doctor-clock.log");
+  ChildProcess server(deploy_test::fusion_server_args({kRoomFile}, kLoopbackProfile, domain), server_log);
+  ASSERT_TRUE(server.started());
+  dds::Participant participant(deploy_test::test_participant(domain));
+  dds::StatusRegistry registry("running");
+  ShiftedClock ahead(250 * kNsPerMs), behind(-120 * kNsPerMs);
+  dds::StatusReporter fast(participant, registry,
+                           {.node = "edge-camera/ahead", .kind = "edge-camera", .room = "", .period = 500ms,
+                            .rate_counter = {}, .partitions = {}},
+                           ahead);
+  dds::StatusReporter slow(participant, registry,
+                           {.node = "edge-camera/behind", .kind = "edge-camera", .room = "", .period = 500ms,
+                            .rate_counter = {}, .partitions = {}},
+                           behind);
+  fast.start();
+  slow.start();
+  ChildProcess doctor(deploy_test::doctor_args(4, {}, kLoopbackProfile, domain, {"--json"}), doctor_log);
+  const auto code = doctor.wait_for_exit(30s);
+  const std::string out = doctor.log();
+  ASSERT_TRUE(code.has_value()) << out;
+  auto offset_of = [&](const std::string& node) -> std::optional<double> {
+    std::smatch m;
+    const std::regex re("\\{\"node\":\"" + node + "\"[^}]*\"clock_offset_ms\":([-0-9.e+]+),\"clock_warning\":(true|false)");
+    if (!std::regex_search(out, m, re)) return std::nullopt;
+    EXPECT_EQ(m[2] == "true", std::abs(std::stod(m[1])) > 10) << node << "\n" << out;
+    return std::stod(m[1]);
+  };
+  const auto a = offset_of("edge-camera/ahead"), b = offset_of("edge-camera/behind"), f = offset_of("fusion-server");
+  ASSERT_TRUE(a && b && f) << out;
+  EXPECT_NEAR(*a, 250, 20) << out;
+  EXPECT_NEAR(*b, -120, 20) << out;
+  EXPECT_LT(std::abs(*f), 5) << out;
+  std::printf("doctor clock offsets: ahead %+.1f ms, behind %+.1f ms, fusion server %+.1f ms\n", *a, *b, *f);
+  fast.stop();
+  slow.stop();
   EXPECT_EQ(server.stop(3s).value_or(-1), 0) << server.log();
   std::filesystem::remove(server_log);
   std::filesystem::remove(doctor_log);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -64,6 +65,17 @@ constexpr const char* kHelp =
     "                        and the topics and partitions each one writes\n"
     "  --stale S             a heartbeat older than S seconds is marked STALE\n"
     "                        (default 3)\n"
+    "  --clock-warn-ms MS    warn about a node whose clock is more than MS off\n"
+    "                        this host's (default 10: a quarter of a frame at\n"
+    "                        25 frames/s). The offset is the least of (arrival\n"
+    "                        time - the heartbeat's send time) over the\n"
+    "                        heartbeats heard live (not the one kept by DDS), so\n"
+    "                        queueing does not count; it includes the network's\n"
+    "                        delay, a fraction of a millisecond on a LAN. Listen\n"
+    "                        3 s or more: heartbeats come once a second\n"
+    "  --json                print the report as one JSON object (nodes with their\n"
+    "                        clock offsets and counters; rooms with camera, tag,\n"
+    "                        detection and track rates and missing cameras)\n"
     "  --log-level L         trace, debug, info, warn, error, off (default warn)\n"
     "%s"
     "  -h, --help            this text\n"
@@ -78,6 +90,8 @@ constexpr const char* kHelp =
 struct Options {
   double duration_s = 3.0;
   double stale_s = 3.0;
+  double clock_warn_ms = 10.0;
+  bool json = false;
   std::vector<std::string> room_files;
   std::string log_level = "warn";
   bool participants = false;
@@ -87,6 +101,15 @@ struct Options {
 struct NodeSeen {
   pomnet::NodeStatus status;
   int heartbeats = 0;  // received while listening (the first may be history)
+  // Least of (arrival - send time) over the heartbeats after the first (the
+  // first may be the one DDS kept, sent long before): the network's delay
+  // plus this host's clock minus the node's.
+  std::optional<std::int64_t> min_delay_ns;
+  // The node's clock minus this host's, ms (the delay counted as 0).
+  std::optional<double> clock_offset_ms() const {
+    if (!min_delay_ns) return std::nullopt;
+    return -static_cast<double>(*min_delay_ns) / 1e6;
+  }
 };
 
 // Arrivals of one stream. The rate is measured between its first and last
@@ -109,6 +132,8 @@ struct RoomSeen {
   std::map<std::string, Stream> camera_frames;  // silhouettes per camera
   std::map<std::string, Stream> tag_readings;   // readings per tag
   Stream detection_sets;
+  Stream track_sets;
+  std::vector<pomnet::Track> last_tracks;
   std::size_t last_people = 0;
   double last_latency_ms = 0.0;
   std::set<std::string> expected_cameras;
@@ -119,10 +144,22 @@ struct RoomSeen {
 class Observations {
  public:
   void status(const pomnet::NodeStatus& s) {
+    const std::int64_t arrival = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count();
     std::lock_guard lock(mutex_);
     auto& n = nodes_[s.node()];
     n.status = s;
-    ++n.heartbeats;
+    if (n.heartbeats++ > 0) {
+      const std::int64_t delay = arrival - s.time_ns();
+      n.min_delay_ns = n.min_delay_ns ? std::min(*n.min_delay_ns, delay) : delay;
+    }
+  }
+  void tracks(const pomnet::Tracks& t) {
+    std::lock_guard lock(mutex_);
+    auto& room = rooms_[t.room()];
+    room.track_sets.add();
+    room.last_tracks = t.tracks();
   }
   void silhouette(const pomnet::Silhouette& s) {
     std::lock_guard lock(mutex_);
@@ -262,14 +299,33 @@ bool is_problem_counter(std::string_view name) {
   return false;
 }
 
-void print_node(const NodeSeen& n, std::int64_t now_ns, double stale_s) {
+const char* track_state_name(unsigned state) {
+  switch (state) {
+    case 0: return "tentative";
+    case 1: return "confirmed";
+    case 2: return "lost";
+  }
+  return "unknown";
+}
+
+void print_node(const NodeSeen& n, std::int64_t now_ns, const Options& opt) {
   const auto& s = n.status;
   const double age_s = static_cast<double>(now_ns - s.time_ns()) / 1e9;
   std::printf("    %-32s %-14s host %-16s pid %-7d %-12s %7.1f Hz", s.node().c_str(), s.kind().c_str(),
               s.host().c_str(), s.pid(), s.state().c_str(), s.rate_hz());
   if (s.queue_depth() > 0) std::printf("  queue %u", s.queue_depth());
-  if (s.state() != "stopped" && age_s > stale_s) std::printf("  STALE (last heartbeat %.1f s ago)", age_s);
+  if (const auto offset = n.clock_offset_ms()) {
+    std::printf("  clock %+.1f ms", *offset);
+  } else {
+    std::printf("  clock ?");
+  }
+  if (s.state() != "stopped" && age_s > opt.stale_s) std::printf("  STALE (last heartbeat %.1f s ago)", age_s);
   std::printf("\n");
+  if (const auto offset = n.clock_offset_ms(); offset && std::abs(*offset) > opt.clock_warn_ms) {
+    std::printf("      WARNING clock: %s runs %.0f ms %s this host (more than %.0f ms): its capture times "
+                "are off by as much; sync it (chrony, deploy/LAN.md)\n",
+                s.host().c_str(), std::abs(*offset), *offset > 0 ? "ahead of" : "behind", opt.clock_warn_ms);
+  }
   std::string problems;
   for (const auto& c : s.counters())
     if (c.value() > 0 && is_problem_counter(c.name()))
@@ -289,7 +345,98 @@ void print_node(const NodeSeen& n, std::int64_t now_ns, double stale_s) {
 }
 
 // Prints the report; returns the exit status.
-int report(const Observations& seen, const DiscoveryWatch& watch, double duration_s, double stale_s) {
+// The report as one JSON object, for scripts.
+std::string json_string(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+void print_json(const std::map<std::string, NodeSeen>& nodes, const std::map<std::string, RoomSeen>& rooms,
+                double duration_s, std::int64_t now_ns, const Options& opt) {
+  std::string out = "{\"listened_s\":" + json_number(duration_s) + ",\"clock_warn_ms\":" +
+                    json_number(opt.clock_warn_ms) + ",\"nodes\":[";
+  bool first = true;
+  for (const auto& [name, n] : nodes) {
+    const auto& s = n.status;
+    const auto offset = n.clock_offset_ms();
+    out += std::string(first ? "" : ",") + "{\"node\":" + json_string(name) + ",\"kind\":" + json_string(s.kind()) +
+           ",\"host\":" + json_string(s.host()) + ",\"pid\":" + std::to_string(s.pid()) +
+           ",\"room\":" + json_string(s.room()) + ",\"state\":" + json_string(s.state()) +
+           ",\"rate_hz\":" + json_number(s.rate_hz()) +
+           ",\"heartbeat_age_s\":" + json_number(static_cast<double>(now_ns - s.time_ns()) / 1e9) +
+           ",\"clock_offset_ms\":" + (offset ? json_number(*offset) : "null") +
+           ",\"clock_warning\":" + (offset && std::abs(*offset) > opt.clock_warn_ms ? "true" : "false") +
+           ",\"counters\":{";
+    bool first_counter = true;
+    for (const auto& c : s.counters()) {
+      out += std::string(first_counter ? "" : ",") + json_string(c.name()) + ":" + std::to_string(c.value());
+      first_counter = false;
+    }
+    out += "},\"errors\":[";
+    for (std::size_t i = 0; i < s.errors().size(); ++i) out += (i ? "," : "") + json_string(s.errors()[i]);
+    out += "]}";
+    first = false;
+  }
+  out += "],\"rooms\":[";
+  first = true;
+  for (const auto& [id, room] : rooms) {
+    out += std::string(first ? "" : ",") + "{\"room\":" + json_string(id) + ",\"cameras\":{";
+    bool f = true;
+    for (const auto& [cam, stream] : room.camera_frames) {
+      out += std::string(f ? "" : ",") + json_string(cam) + ":" + json_number(stream.rate(duration_s));
+      f = false;
+    }
+    out += "},\"missing_cameras\":[";
+    f = true;
+    for (const auto& cam : room.expected_cameras)
+      if (!room.camera_frames.count(cam)) {
+        out += std::string(f ? "" : ",") + json_string(cam);
+        f = false;
+      }
+    out += "],\"tags\":{";
+    f = true;
+    for (const auto& [tag, stream] : room.tag_readings) {
+      out += std::string(f ? "" : ",") + json_string(tag) + ":" + json_number(stream.rate(duration_s));
+      f = false;
+    }
+    out += "},\"detection_sets_hz\":" + json_number(room.detection_sets.count ? room.detection_sets.rate(duration_s) : 0) +
+           ",\"people\":" + std::to_string(room.last_people) +
+           ",\"track_sets_hz\":" + json_number(room.track_sets.count ? room.track_sets.rate(duration_s) : 0) +
+           ",\"tracks\":[";
+    f = true;
+    for (const auto& t : room.last_tracks) {
+      out += std::string(f ? "" : ",") + "{\"id\":" + std::to_string(t.id()) + ",\"state\":" +
+             json_string(track_state_name(t.state())) + ",\"tag\":" + json_string(t.tag()) +
+             ",\"x\":" + json_number(t.x()) + ",\"y\":" + json_number(t.y()) + "}";
+      f = false;
+    }
+    out += "]}";
+    first = false;
+  }
+  out += "]}";
+  std::printf("%s\n", out.c_str());
+}
+
+int report(const Observations& seen, const DiscoveryWatch& watch, double duration_s, const Options& opt) {
   const auto writers = watch.detections_writers();
   const auto nodes = seen.nodes();
   auto rooms = seen.rooms();
@@ -300,11 +447,20 @@ int report(const Observations& seen, const DiscoveryWatch& watch, double duratio
   for (const auto& [name, n] : nodes) nodes_by_room[n.status.room()].push_back(&n);
   for (const auto& [room, list] : nodes_by_room)
     if (!room.empty()) rooms[room];  // a room known only from heartbeats
+  bool any_missing = false;
+  bool anything = !nodes.empty();
+  for (const auto& [id, room] : rooms) {
+    for (const auto& cam : room.expected_cameras)
+      if (!room.camera_frames.count(cam)) any_missing = true;
+    anything = anything || !room.camera_frames.empty() || !room.tag_readings.empty() || room.detection_sets.count > 0;
+  }
+  if (opt.json) {
+    print_json(nodes, rooms, duration_s, now_ns, opt);
+    return anything && !any_missing ? 0 : 1;
+  }
 
   std::printf("pomnet doctor: listened %.1f s; %zu node(s), %zu room(s)\n", duration_s, nodes.size(),
               rooms.size());
-  bool any_missing = false;
-  bool anything = !nodes.empty();
   for (const auto& [id, room] : rooms) {
     std::printf("\nroom %s%s\n", id.c_str(), room.described ? "" : " (no room description given)");
     std::printf("  nodes:\n");
@@ -312,21 +468,19 @@ int report(const Observations& seen, const DiscoveryWatch& watch, double duratio
     if (it == nodes_by_room.end()) {
       std::printf("    none\n");
     } else {
-      for (const NodeSeen* n : it->second) print_node(*n, now_ns, stale_s);
+      for (const NodeSeen* n : it->second) print_node(*n, now_ns, opt);
     }
     std::printf("  cameras (silhouettes/s):");
     if (room.camera_frames.empty()) std::printf(" none");
     for (const auto& [cam, stream] : room.camera_frames) {
       std::printf(" %s %.1f", cam.c_str(), stream.rate(duration_s));
       if (room.described && !room.expected_cameras.count(cam)) std::printf(" (not in the room description)");
-      anything = true;
     }
     std::printf("\n");
     std::vector<std::string> missing;
     for (const auto& cam : room.expected_cameras)
       if (!room.camera_frames.count(cam)) missing.push_back(cam);
     if (!missing.empty()) {
-      any_missing = true;
       std::printf("  MISSING cameras:");
       for (const auto& cam : missing) std::printf(" %s", cam.c_str());
       std::printf("\n");
@@ -335,15 +489,27 @@ int report(const Observations& seen, const DiscoveryWatch& watch, double duratio
     if (room.tag_readings.empty()) std::printf(" none");
     for (const auto& [tag, stream] : room.tag_readings) {
       std::printf(" %s %.1f", tag.c_str(), stream.rate(duration_s));
-      anything = true;
     }
     std::printf("\n");
     if (room.detection_sets.count == 0) {
       std::printf("  detections: none\n");
     } else {
-      anything = true;
       std::printf("  detections: %.1f sets/s, last set %zu people, latency %.1f ms\n",
                   room.detection_sets.rate(duration_s), room.last_people, room.last_latency_ms);
+    }
+    if (room.track_sets.count == 0) {
+      std::printf("  tracks: none\n");
+    } else {
+      std::size_t confirmed = 0;
+      std::string bound;
+      for (const auto& t : room.last_tracks) {
+        confirmed += t.state() == 1;
+        if (!t.tag().empty())
+          bound += " " + std::to_string(t.id()) + "=" + t.tag() + (t.person().empty() ? "" : " (" + t.person() + ")");
+      }
+      std::printf("  tracks: %.1f sets/s, last set %zu tracks (%zu confirmed); tags bound:%s\n",
+                  room.track_sets.rate(duration_s), room.last_tracks.size(), confirmed,
+                  bound.empty() ? " none" : bound.c_str());
     }
     // Exclusive ownership: of these, readers take the strongest live one; the
     // others are standbys (a dead primary's heartbeat above goes STALE).
@@ -357,18 +523,19 @@ int report(const Observations& seen, const DiscoveryWatch& watch, double duratio
   const auto unscoped = nodes_by_room.find("");
   if (unscoped != nodes_by_room.end()) {
     std::printf("\nnodes serving no single room:\n");
-    for (const NodeSeen* n : unscoped->second) print_node(*n, now_ns, stale_s);
+    for (const NodeSeen* n : unscoped->second) print_node(*n, now_ns, opt);
   }
   if (!anything) std::printf("\nnothing seen: check the profile and domain (same as the processes?)\n");
   return anything && !any_missing ? 0 : 1;
 }
 
-double parse_seconds(std::string_view what, const char* text, double lo, double hi) {
+// text as a number in [lo, hi] of `unit`s, or std::invalid_argument naming the option.
+double parse_number(std::string_view what, const char* text, double lo, double hi, const char* unit = "seconds") {
   char* end = nullptr;
   const double v = std::strtod(text, &end);
   if (end == text || *end != '\0' || !(v >= lo && v <= hi))
-    throw std::invalid_argument(std::string(what) + " must be a number of seconds in [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "], got '" + text + "'");
+    throw std::invalid_argument(std::string(what) + " must be a number of " + unit + " in [" + std::to_string(lo) +
+                                ", " + std::to_string(hi) + "], got '" + text + "'");
   return v;
 }
 
@@ -387,9 +554,13 @@ int run_doctor(int argc, char** argv) {
         std::printf(kHelp, dds::kParticipantOptionsHelp);
         return 0;
       } else if (a == "--duration") {
-        opt.duration_s = parse_seconds("--duration", value(), 0.5, 3600);
+        opt.duration_s = parse_number("--duration", value(), 0.5, 3600);
       } else if (a == "--stale") {
-        opt.stale_s = parse_seconds("--stale", value(), 0.1, 3600);
+        opt.stale_s = parse_number("--stale", value(), 0.1, 3600);
+      } else if (a == "--clock-warn-ms") {
+        opt.clock_warn_ms = parse_number("--clock-warn-ms", value(), 0, 1e7, "milliseconds");
+      } else if (a == "--json") {
+        opt.json = true;
       } else if (a == "--participants") {
         opt.participants = true;
       } else if (a == "--room") {
@@ -457,13 +628,14 @@ int run_doctor(int argc, char** argv) {
     dds::Reader<pomnet::UwbReading> uwb(participant, all_rooms, [&](const pomnet::UwbReading& r) { seen.uwb(r); });
     dds::Reader<pomnet::Detections> detections(participant, all_rooms,
                                                [&](const pomnet::Detections& d) { seen.detections(d); });
+    dds::Reader<pomnet::Tracks> tracks(participant, all_rooms, [&](const pomnet::Tracks& t) { seen.tracks(t); });
     auto& stop = dds::ShutdownSignal::install();
     const auto t0 = std::chrono::steady_clock::now();
     stop.wait_for(std::chrono::milliseconds(static_cast<long>(opt.duration_s * 1000)));
     const double listened =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const int code = report(seen, watch, std::max(listened, 0.001), opt.stale_s);
-    if (opt.participants) print_participants(watch);
+    const int code = report(seen, watch, std::max(listened, 0.001), opt);
+    if (opt.participants && !opt.json) print_participants(watch);
     participant.get().set_listener(nullptr);
     return code;
   } catch (const std::exception& e) {
