@@ -5,6 +5,7 @@ set(POMNET_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/UwbReading.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/OccupancyMap.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/Detections.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/Tracks.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/NodeStatus.idl
   CACHE INTERNAL "pomnet IDL files")
 pomnet_idl_generate(TARGET pomnet_idl FILES ${POMNET_IDL_FILES})

@@ -145,6 +145,30 @@ pomnet::Detections make(const pomnet::Detections*, const std::string& room, int 
 }
 std::uint64_t id(const pomnet::Detections& s) { return s.set_number(); }
 
+pomnet::Tracks make(const pomnet::Tracks*, const std::string& room, int i) {
+  pomnet::Tracks s;
+  s.room(room);
+  s.schema_version(1);
+  s.set_time_ns(1'700'000'000'000'000'000 + i * 40 * kNsPerMs);
+  s.set_number(static_cast<unsigned long long>(i));
+  pomnet::Track t;
+  t.id(7);
+  t.tag("100");
+  t.tag_confidence(0.9f);
+  t.person("alice");
+  t.x(0.1 + 0.2 * i);
+  t.y(3.5);
+  t.vx(0.2 / 0.04);
+  t.vy(0);
+  t.state(1);
+  t.age_s(0.04f * static_cast<float>(i));
+  t.since_seen_s(0);
+  s.tracks({t});
+  s.latency_ns(15 * kNsPerMs);
+  return s;
+}
+std::uint64_t id(const pomnet::Tracks& s) { return s.set_number(); }
+
 pomnet::NodeStatus make(const pomnet::NodeStatus*, const std::string& room, int i) {
   dds::StatusSnapshot snap;
   snap.counters = {{"samples_out", static_cast<std::uint64_t>(i)}};
@@ -278,9 +302,10 @@ int run_dds_check(int argc, char** argv) {
     channels.push_back(std::make_unique<TopicChannel<pomnet::UwbReading>>(dds_options, room, n));
     channels.push_back(std::make_unique<TopicChannel<pomnet::OccupancyMap>>(dds_options, room, n));
     channels.push_back(std::make_unique<TopicChannel<pomnet::Detections>>(dds_options, room, n));
+    channels.push_back(std::make_unique<TopicChannel<pomnet::Tracks>>(dds_options, room, n));
     channels.push_back(std::make_unique<TopicChannel<pomnet::NodeStatus>>(dds_options, room, n));
 
-    std::printf("pomnet dds-check: 5 topics x 2 participants on domain %d, partition %s, %d samples each\n",
+    std::printf("pomnet dds-check: 6 topics x 2 participants on domain %d, partition %s, %d samples each\n",
                 dds_options.domain_id, dds::partition_for_room(room).c_str(), n);
     const auto deadline = start + std::chrono::seconds(timeout_s);
     while (std::chrono::steady_clock::now() < deadline) {

@@ -385,6 +385,7 @@ int run_record(int argc, char** argv) {
       readers.push_back(subscribe<pomnet::OccupancyMap>(participant, options, queue, counters));
     if (wanted(options, dds::kDetectionsTopic))
       readers.push_back(subscribe<pomnet::Detections>(participant, options, queue, counters));
+    if (wanted(options, dds::kTracksTopic)) readers.push_back(subscribe<pomnet::Tracks>(participant, options, queue, counters));
     if (wanted(options, dds::kStatusTopic))
       readers.push_back(subscribe<pomnet::NodeStatus>(participant, options, queue, counters));
     reporter.start();

@@ -41,6 +41,7 @@ const std::vector<TopicInfo>& all_topics() {
       {dds::kUwbTopic, dds::kUwbReadingType, dds::QosClass::kSensorStream},
       {dds::kOccupancyTopic, dds::kOccupancyMapType, dds::QosClass::kResult},
       {dds::kDetectionsTopic, dds::kDetectionsType, dds::QosClass::kResult},
+      {dds::kTracksTopic, dds::kTracksType, dds::QosClass::kResult},
       {dds::kStatusTopic, dds::kNodeStatusType, dds::QosClass::kStatus},
   };
   return topics;

@@ -171,6 +171,7 @@ std::unique_ptr<ChannelPublisher> make_publisher(dds::Participant& p, const std:
   if (type == dds::kUwbReadingType) return std::make_unique<TypedPublisher<pomnet::UwbReading>>(p, part, o.room);
   if (type == dds::kOccupancyMapType) return std::make_unique<TypedPublisher<pomnet::OccupancyMap>>(p, part, o.room);
   if (type == dds::kDetectionsType) return std::make_unique<TypedPublisher<pomnet::Detections>>(p, part, o.room);
+  if (type == dds::kTracksType) return std::make_unique<TypedPublisher<pomnet::Tracks>>(p, part, o.room);
   if (type == dds::kNodeStatusType) return std::make_unique<TypedPublisher<pomnet::NodeStatus>>(p, "", "");
   return nullptr;
 }

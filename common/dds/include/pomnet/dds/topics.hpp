@@ -17,6 +17,8 @@
 #include "OccupancyMapPubSubTypes.h"
 #include "Silhouette.h"
 #include "SilhouettePubSubTypes.h"
+#include "Tracks.h"
+#include "TracksPubSubTypes.h"
 #include "UwbReading.h"
 #include "UwbReadingPubSubTypes.h"
 
@@ -26,19 +28,21 @@ inline constexpr std::string_view kSilhouettesTopic = "pomnet/silhouettes";
 inline constexpr std::string_view kUwbTopic = "pomnet/uwb";
 inline constexpr std::string_view kOccupancyTopic = "pomnet/occupancy";
 inline constexpr std::string_view kDetectionsTopic = "pomnet/detections";
+inline constexpr std::string_view kTracksTopic = "pomnet/tracks";
 inline constexpr std::string_view kStatusTopic = "pomnet/status";
 
 inline constexpr std::string_view kSilhouetteType = "pomnet::Silhouette";
 inline constexpr std::string_view kUwbReadingType = "pomnet::UwbReading";
 inline constexpr std::string_view kOccupancyMapType = "pomnet::OccupancyMap";
 inline constexpr std::string_view kDetectionsType = "pomnet::Detections";
+inline constexpr std::string_view kTracksType = "pomnet::Tracks";
 inline constexpr std::string_view kNodeStatusType = "pomnet::NodeStatus";
 
 // The QoS class of a topic; qos.hpp turns it into writer and reader QoS and
 // explains each choice.
 enum class QosClass {
   kSensorStream,  // silhouettes, uwb: best effort, volatile, keep last (small)
-  kResult,        // occupancy, detections: reliable, volatile, keep last
+  kResult,        // occupancy, detections, tracks: reliable, volatile, keep last
   kStatus,        // status: reliable, transient local, keep last 1
 };
 
@@ -74,6 +78,14 @@ struct TopicTraits<pomnet::Detections> {
   using PubSubType = pomnet::DetectionsPubSubType;
   static constexpr std::string_view topic = kDetectionsTopic;
   static constexpr std::string_view type_name = kDetectionsType;
+  static constexpr QosClass qos = QosClass::kResult;
+  static constexpr int depth = 8;
+};
+template <>
+struct TopicTraits<pomnet::Tracks> {
+  using PubSubType = pomnet::TracksPubSubType;
+  static constexpr std::string_view topic = kTracksTopic;
+  static constexpr std::string_view type_name = kTracksType;
   static constexpr QosClass qos = QosClass::kResult;
   static constexpr int depth = 8;
 };

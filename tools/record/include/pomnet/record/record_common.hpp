@@ -40,6 +40,7 @@ inline std::int64_t sample_time(const pomnet::Silhouette& s) { return s.capture_
 inline std::int64_t sample_time(const pomnet::UwbReading& s) { return s.capture_time_ns(); }
 inline std::int64_t sample_time(const pomnet::OccupancyMap& s) { return s.set_time_ns(); }
 inline std::int64_t sample_time(const pomnet::Detections& s) { return s.set_time_ns(); }
+inline std::int64_t sample_time(const pomnet::Tracks& s) { return s.set_time_ns(); }
 inline std::int64_t sample_time(const pomnet::NodeStatus& s) { return s.time_ns(); }
 template <typename T>
 std::string sample_room(const T& s) {
