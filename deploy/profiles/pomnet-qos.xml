@@ -11,7 +11,7 @@
   - Sensor streams, pomnet/silhouettes and pomnet/uwb: BEST_EFFORT, VOLATILE,
     KEEP_LAST small. A lost frame or reading is superseded 40 ms later;
     resending it only adds latency. Nobody wants old sensor data on joining.
-  - Results, pomnet/occupancy and pomnet/detections: RELIABLE, VOLATILE,
+  - Results, pomnet/occupancy, pomnet/detections and pomnet/tracks: RELIABLE, VOLATILE,
     KEEP_LAST 8. Displays and recorders want every set in order; keep-last
     bounds memory and never blocks the solver behind a slow reader
     (writer max_blocking_time 100 ms). Not TRANSIENT_LOCAL: a stale map
@@ -90,6 +90,23 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="pomnet/detections">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>8</max_samples_per_instance></resourceLimitsQos></topic>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><nanosec>750000000</nanosec></lease_duration></liveliness></qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <data_writer profile_name="pomnet/tracks">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>8</max_samples_per_instance></resourceLimitsQos></topic>
+      <qos><reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>100000000</nanosec></max_blocking_time></reliability><durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership><ownershipStrength><value>0</value></ownershipStrength>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><nanosec>750000000</nanosec></lease_duration></liveliness></qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="pomnet/tracks">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
         <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances><max_samples_per_instance>8</max_samples_per_instance></resourceLimitsQos></topic>
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>

@@ -139,6 +139,7 @@ TEST(DeployProfiles, QosProfilesEqualWhatPomnetSetsInCode) {
   expect_profile_matches_code<pomnet::UwbReading>(std::string(dds::kUwbTopic));
   expect_profile_matches_code<pomnet::OccupancyMap>(std::string(dds::kOccupancyTopic));
   expect_profile_matches_code<pomnet::Detections>(std::string(dds::kDetectionsTopic));
+  expect_profile_matches_code<pomnet::Tracks>(std::string(dds::kTracksTopic));
   expect_profile_matches_code<pomnet::NodeStatus>(std::string(dds::kStatusTopic));
 }
 
