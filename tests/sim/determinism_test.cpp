@@ -2,9 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
+#include <map>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
 #include "pomnet/metrics/csv.hpp"
 #include "pomnet/sim/simulator.hpp"
@@ -97,6 +97,65 @@ TEST(Determinism, OutputsReadBackAndShareFrameTimes) {
   EXPECT_EQ(cv::countNonZero(m) , cv::countNonZero(m == 255));  // only 0 and 255
   EXPECT_TRUE(fs::exists(a / "video" / "cam0.avi"));
   EXPECT_GT(fs::file_size(a / "video" / "cam0.avi"), 10000u);
+}
+
+Scene hard_scene(std::uint64_t seed, double duration, int cameras = 2) {
+  auto scene =
+      load_scenario(std::string(POMNET_SOURCE_DIR) + "/deploy/scenarios/paper-hard.textproto");
+  EXPECT_TRUE(scene.ok()) << scene.error();
+  Scene s = std::move(scene).value();
+  s.duration_s = duration;
+  s.seed = seed;
+  s.cameras.erase(s.cameras.begin() + cameras, s.cameras.end());
+  while (s.room.cameras_size() > cameras) s.room.mutable_cameras()->RemoveLast();
+  return s;
+}
+
+// Lights switching, shadows, pauses and auto-exposure repeat with the seed,
+// whatever order the frames are rendered in.
+TEST(Determinism, HardScenarioSameSeedSameFrames) {
+  const Simulator a(hard_scene(3, 25, 1)), b(hard_scene(3, 25, 1)), c(hard_scene(4, 25, 1));
+  // Around the lights going on at t = 20 s (frame 500), bob standing still;
+  // b renders them in the reverse order (the relit room is cached per level).
+  const std::vector<int> frames = {560, 0, 499, 505, 100, 502};
+  std::map<int, cv::Mat> colour_a, colour_b, mask_a, mask_b;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const int fa = frames[i], fb = frames[frames.size() - 1 - i];
+    a.render_colour(fa, 0, a.parts(fa), colour_a[fa]);
+    a.render_mask(fa, 0, a.parts(fa), mask_a[fa]);
+    b.render_colour(fb, 0, b.parts(fb), colour_b[fb]);
+    b.render_mask(fb, 0, b.parts(fb), mask_b[fb]);
+  }
+  for (int f : frames) {
+    EXPECT_EQ(cv::norm(colour_a[f], colour_b[f], cv::NORM_INF), 0) << "frame " << f;
+    EXPECT_EQ(cv::norm(mask_a[f], mask_b[f], cv::NORM_INF), 0) << "frame " << f;
+    EXPECT_EQ(a.exposure_gain(f, 0), b.exposure_gain(f, 0));
+    cv::Mat other;
+    c.render_colour(f, 0, c.parts(f), other);
+    EXPECT_GT(cv::norm(colour_a[f], other, cv::NORM_INF), 0) << "another seed, other noise";
+  }
+  // The same walkers (stops included) whatever the seed.
+  for (int f : frames) {
+    const auto ta = a.truth(f), tc = c.truth(f);
+    ASSERT_EQ(ta.points.size(), tc.points.size());
+    for (std::size_t i = 0; i < ta.points.size(); ++i) {
+      EXPECT_EQ(ta.points[i].pos.x, tc.points[i].pos.x);
+      EXPECT_EQ(ta.points[i].pos.y, tc.points[i].pos.y);
+    }
+  }
+}
+
+TEST(Determinism, HardScenarioOutputsRepeat) {
+  const fs::path a = run_to(hard_scene(3, 0.4), "hard-a");
+  const fs::path b = run_to(hard_scene(3, 0.4), "hard-b");
+  for (const char* f : {"truth.csv", "uwb.csv", "frames.csv", "manifest.txt"}) {
+    EXPECT_EQ(slurp(a / f), slurp(b / f)) << f;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(a / "masks")) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), a);
+    EXPECT_EQ(slurp(e.path()), slurp(b / rel)) << rel;
+  }
 }
 
 }  // namespace

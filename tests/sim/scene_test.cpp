@@ -36,6 +36,78 @@ TEST(Scenario, ThePaperScenarioLoads) {
   }
 }
 
+TEST(Scenario, ThePaperScenarioHasNoneOfTheHardFeatures) {
+  auto scene = load_scenario(std::string(POMNET_SOURCE_DIR) + "/deploy/scenarios/paper.textproto");
+  ASSERT_TRUE(scene.ok()) << scene.error();
+  EXPECT_TRUE(scene->light_changes.empty());
+  EXPECT_FALSE(scene->person_shadows);
+  EXPECT_TRUE(scene->exposure.empty());
+  for (const auto& w : scene->people) EXPECT_TRUE(w.stops.empty()) << w.id;
+  ASSERT_EQ(scene->lamps.size(), 2u);
+  EXPECT_NEAR(scene->lamps[0].pos.x(), 2.13, 1e-9);
+  EXPECT_NEAR(scene->lamps[1].pos.x(), 4.97, 1e-9);
+  EXPECT_NEAR(scene->lamps[1].pos.y(), 3.45, 1e-9);
+}
+
+// paper-hard.textproto: the paper scenario's room, furniture, people and
+// paths, with lights switching, shadows, pauses and auto-exposure.
+TEST(Scenario, TheHardScenarioIsThePaperOneWithTheHardFeatures) {
+  auto paper = load_scenario(std::string(POMNET_SOURCE_DIR) + "/deploy/scenarios/paper.textproto");
+  auto hard =
+      load_scenario(std::string(POMNET_SOURCE_DIR) + "/deploy/scenarios/paper-hard.textproto");
+  ASSERT_TRUE(paper.ok()) << paper.error();
+  ASSERT_TRUE(hard.ok()) << hard.error();
+  EXPECT_EQ(hard->room.SerializeAsString(), paper->room.SerializeAsString());
+  EXPECT_EQ(hard->duration_s, paper->duration_s);
+  EXPECT_EQ(hard->seed, paper->seed);
+  EXPECT_EQ(hard->uwb.SerializeAsString(), paper->uwb.SerializeAsString());
+  ASSERT_EQ(hard->furniture.size(), paper->furniture.size());
+  for (std::size_t i = 0; i < paper->furniture.size(); ++i) {
+    EXPECT_EQ(hard->furniture[i].name, paper->furniture[i].name);
+    EXPECT_EQ(hard->furniture[i].center, paper->furniture[i].center);
+  }
+  ASSERT_EQ(hard->people.size(), paper->people.size());
+  for (std::size_t i = 0; i < paper->people.size(); ++i) {
+    const auto &h = hard->people[i], &p = paper->people[i];
+    EXPECT_EQ(h.id, p.id);
+    EXPECT_EQ(h.tag, p.tag);
+    EXPECT_EQ(h.path, p.path);
+    EXPECT_EQ(h.closed, p.closed);
+    EXPECT_EQ(h.speed, p.speed);
+    EXPECT_EQ(h.start_offset, p.start_offset);
+    EXPECT_EQ(h.height, p.height);
+    // Each stands still at least once for 10-15 s, within the run.
+    ASSERT_FALSE(h.stops.empty()) << h.id;
+    double t = 0, walked = 0;
+    for (const auto& s : h.stops) {
+      EXPECT_GE(s.duration, 10) << h.id;
+      EXPECT_LE(s.duration, 15) << h.id;
+      t += (s.at - walked) / h.speed + s.duration;
+      walked = s.at;
+    }
+    EXPECT_LT(t, hard->duration_s) << h.id;
+  }
+  // The lights switch on once and off once (globally), and a lamp too.
+  int on = 0, off = 0;
+  for (const auto& c : hard->light_changes) {
+    if (c.lamp < 0) (c.level > 1 ? on : off) += 1;
+  }
+  EXPECT_EQ(on, 1);
+  EXPECT_EQ(off, 1);
+  ASSERT_EQ(hard->lamps.size(), 3u);
+  EXPECT_TRUE(hard->lamps[0].person_shadows && hard->lamps[1].person_shadows);
+  EXPECT_FALSE(hard->lamps[2].person_shadows);
+  EXPECT_NEAR(hard->lamps[0].pos.x(), paper->lamps[0].pos.x(),
+              1e-9);  // where the paper's lights are
+  EXPECT_NEAR(hard->lamps[1].pos.x(), paper->lamps[1].pos.x(), 1e-9);
+  ASSERT_TRUE(hard->person_shadows);
+  EXPECT_TRUE(hard->person_shadows->walls);
+  ASSERT_NE(hard->exposure_of("cam0"), nullptr);
+  ASSERT_NE(hard->exposure_of("cam3"), nullptr);
+  EXPECT_DOUBLE_EQ(hard->exposure_of("cam3")->time_constant, 4.0);
+  EXPECT_DOUBLE_EQ(hard->exposure_of("cam1")->time_constant, 2.0);
+}
+
 TEST(Scenario, ParseErrorsNameFileAndLine) {
   auto bad = parse_scenario_text("duration: 5\nnot_a_field: 1\n", "s.textproto");
   ASSERT_FALSE(bad.ok());

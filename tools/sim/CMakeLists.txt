@@ -13,8 +13,8 @@ target_link_libraries(pomnet_sim_proto PUBLIC protobuf::libprotobuf)
 # pomnet::sim — the simulated room: people, furniture, camera rendering,
 # silhouette masks, UWB readings, ground truth.
 pomnet_library(NAME sim
-  SOURCES src/rng.cpp src/scenario.cpp src/world.cpp src/render.cpp src/uwb_sim.cpp
-          src/simulator.cpp
+  SOURCES src/rng.cpp src/scenario.cpp src/world.cpp src/lighting.cpp src/shadows.cpp src/render.cpp
+          src/uwb_sim.cpp src/simulator.cpp
   PUBLIC_DEPS pomnet::core pomnet::geometry pomnet::config pomnet::sim_proto pomnet::metrics
               opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio opencv_calib3d)

@@ -24,6 +24,14 @@ cluttered room (noise, loosely tracking standard error, multipath outliers
 behind metal furniture, dropouts) and the ground truth. Same seed, same bytes
 (masks, UWB log, truth). Prints the rendering speed in frames/s.
 
+What the scenario sets, it also renders (deploy/scenarios/paper-hard.textproto
+has all of it): lights switching on and off, globally or one lamp
+(render.lights, render.light_events), soft person shadows on the floor and
+walls (render.person_shadows; colour frames only, never in the masks),
+people standing still (people.pauses; in the truth and the masks) and
+per-camera auto-exposure drifting back after a lighting change
+(render.auto_exposure).
+
 Options:
   --out DIR            output folder (required; created if needed)
   --duration S         simulate S seconds (default: the scenario's)
@@ -45,7 +53,8 @@ Options:
 Output folder (times UTC ns; frame f at start + round(f * 1e9 / fps) everywhere):
   manifest.txt         what was simulated
   frames.csv           frame,time_ns
-  truth.csv            frame,time_ns,person,tag,x,y   (room metres)
+  truth.csv            frame,time_ns,person,tag,x,y   (room metres; person id,
+                       the UWB tag id worn or empty)
   uwb.csv              tag,time_ns,x,y,z,sigma        (RTLS frame of the room's uwb transform)
   video/<camera>.avi   MJPG colour video, image size
   frames/<camera>/     colour PNGs (with --png)

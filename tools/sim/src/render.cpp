@@ -1,12 +1,13 @@
 #include "pomnet/sim/render.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pomnet/sim/lighting.hpp"
 #include "pomnet/sim/rng.hpp"
 
 namespace pomnet::sim {
@@ -122,29 +123,22 @@ bool shell_hit(const Scene& scene, const Eigen::Vector3d& o, const Eigen::Vector
   return face >= 0;
 }
 
-struct Light {
-  Eigen::Vector3d pos;
-  double power;
+// What a ray from the camera sees: the surface's albedo and kind, each
+// lamp's diffuse term at level 1 (power * cos / (1 + 0.08 d^2), 0 in a
+// furniture shadow) and the furniture depth.
+struct RayShade {
+  cv::Vec3d albedo{0, 0, 0};
+  unsigned char kind = kNothing;
+  std::array<double, kMaxLamps> diffuse{};
+  double furniture_t = std::numeric_limits<double>::infinity();
 };
 
-std::vector<Light> lights_of(const Scene& scene) {
-  const auto& g = scene.room.grid();
-  const double zc = scene.render.ceiling_height() - 0.05;
-  const double cy = g.origin_y() + g.size_y() / 2;
-  return {Light{{g.origin_x() + g.size_x() * 0.3, cy, zc}, 1.0},
-          Light{{g.origin_x() + g.size_x() * 0.7, cy, zc}, 1.0}};
-}
-
-// Colour of the first surface along a ray and the furniture depth (camera z)
-// if furniture was hit.
-cv::Vec3b shade_ray(const Scene& scene, const std::vector<Light>& lights, const Eigen::Vector3d& o,
-                    const Eigen::Vector3d& d, double& furniture_t) {
+// The first surface along a ray and the light it gets.
+RayShade shade_ray(const Scene& scene, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  RayShade out;
   double t_shell = 0;
   int face = -1;
-  if (!shell_hit(scene, o, d, t_shell, face)) {
-    furniture_t = std::numeric_limits<double>::infinity();
-    return cv::Vec3b(0, 0, 0);
-  }
+  if (!shell_hit(scene, o, d, t_shell, face)) return out;
   double best = t_shell;
   const Solid* hit_solid = nullptr;
   Solid::Hit hit;
@@ -158,18 +152,19 @@ cv::Vec3b shade_ray(const Scene& scene, const std::vector<Light>& lights, const 
   const Eigen::Vector3d p = o + best * d;
   Surface surf;
   if (hit_solid != nullptr) {
-    furniture_t = best;
+    out.furniture_t = best;
+    out.kind = kFurniture;
     surf.normal = hit.normal;
     const double n = 0.04 * hash_noise(hit.local.x() + 3 * hit.local.z(), hit.local.y() + hit.local.z(), 0.01, 40);
     surf.albedo = v3(hit_solid->bgr) * (1.0 + n);
     if (hit_solid->metal && std::fmod(hit.local.z() + 10.0, 0.38) < 0.012) surf.albedo *= 0.6;  // drawers
   } else {
-    furniture_t = std::numeric_limits<double>::infinity();
+    out.kind = static_cast<unsigned char>(face);
     surf = shell_surface(scene, p, face);
   }
-  const double ambient = scene.render.ambient();
-  double diffuse = 0;
-  for (const auto& L : lights) {
+  out.albedo = surf.albedo;
+  for (std::size_t l = 0; l < scene.lamps.size(); ++l) {
+    const Lamp& L = scene.lamps[l];
     Eigen::Vector3d to = L.pos - p;
     const double dist = to.norm();
     to /= dist;
@@ -184,12 +179,47 @@ cv::Vec3b shade_ray(const Scene& scene, const std::vector<Light>& lights, const 
       }
     }
     if (shadow) continue;
-    diffuse += L.power * lambert / (1.0 + 0.08 * dist * dist);
+    out.diffuse[l] = L.power * lambert / (1.0 + 0.08 * dist * dist);
   }
-  const double light = ambient + (1.0 - ambient) * 1.3 * diffuse;
-  cv::Vec3b out;
-  for (int k = 0; k < 3; ++k) out[k] = cv::saturate_cast<unsigned char>(surf.albedo[k] * light);
   return out;
+}
+
+// The light on a surface: ambient + (1 - ambient) * 1.3 * the lamps' diffuse
+// terms times their levels.
+double surface_light(double ambient, const double* diffuse, std::size_t stride,
+                     const std::vector<Lamp>& lamps, const double* levels) {
+  double sum = 0;
+  for (std::size_t l = 0; l < lamps.size(); ++l)
+    sum += (levels ? levels[l] : lamps[l].level) * diffuse[l * stride];
+  return ambient + (1.0 - ambient) * 1.3 * sum;
+}
+
+double grey(const cv::Vec3d& bgr) { return 0.114 * bgr[0] + 0.587 * bgr[1] + 0.299 * bgr[2]; }
+
+// A soft edge: two passes of a (2r + 1) box filter along the rows, then two
+// along the columns, borders replicated: close to a Gaussian of
+// sigma^2 = 2 r (r + 1) / 3 per axis, and cheaper than cv::GaussianBlur on
+// the small images it gets.
+void soften(cv::Mat& m, int r, std::vector<int>& line) {
+  if (r <= 0) return;
+  const int w = 2 * r + 1;
+  auto pass = [&](unsigned char* p, int n, std::ptrdiff_t step) {
+    line.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) line[i] = p[i * step];
+    int sum = 0;
+    for (int i = -r; i <= r; ++i) sum += line[std::clamp(i, 0, n - 1)];
+    for (int i = 0; i < n; ++i) {
+      p[i * step] = static_cast<unsigned char>((sum + w / 2) / w);
+      sum += line[std::min(i + r + 1, n - 1)] - line[std::max(i - r, 0)];
+    }
+  };
+  for (int twice = 0; twice < 2; ++twice) {
+    for (int v = 0; v < m.rows; ++v) pass(m.ptr<unsigned char>(v), m.cols, 1);
+  }
+  for (int twice = 0; twice < 2; ++twice) {
+    for (int u = 0; u < m.cols; ++u)
+      pass(m.ptr<unsigned char>(0) + u, m.rows, static_cast<std::ptrdiff_t>(m.step[0]));
+  }
 }
 
 Eigen::Vector3d ray_of(const geometry::CameraModel& cam, const Eigen::Vector2d& undistorted) {
@@ -209,14 +239,25 @@ double lighting_gain(const Scene& scene, std::size_t camera_index, double t) {
 }
 
 CameraRenderer::CameraRenderer(const Scene& scene, std::size_t camera_index)
-    : camera_(scene.cameras.at(camera_index)) {
+    : camera_(scene.cameras.at(camera_index)),
+      lamps_(scene.lamps),
+      ambient_(scene.render.ambient()),
+      shadows_(scene.person_shadows) {
   const int W = camera_.image_width(), H = camera_.image_height();
   const int VW = camera_.view_width(), VH = camera_.view_height();
   const Eigen::Vector3d o = camera_.centre();
-  const auto lights = lights_of(scene);
   const Eigen::Vector3d zaxis = camera_.R().row(2).transpose();  // camera z in the room frame
   background_.create(H, W, CV_8UC3);
   depth_image_.create(H, W, CV_32F);
+  surface_.create(H, W, CV_8UC1);
+  const std::size_t nl = lamps_.size();
+  const bool keep_light = lamps_change(scene);
+  if (keep_light) {
+    albedo_.create(H, W, CV_64FC3);
+    vignette_.create(H, W, CV_64F);
+    for (std::size_t l = 0; l < nl; ++l) lamp_diffuse_.emplace_back(H, W, CV_64F);
+  }
+  lamp_grey_.assign(nl, 0.0);
   const double r_max = std::hypot(W / 2.0, H / 2.0);
   // Every captured pixel undistorted in one call (as CameraModel::undistort_pixel does one by one).
   std::vector<cv::Point2d> pixels, undistorted;
@@ -232,21 +273,48 @@ CameraRenderer::CameraRenderer(const Scene& scene, std::size_t camera_index)
   } else {
     undistorted = pixels;
   }
+  const auto& Km = camera_.K();
+  double max_x = 0, max_y = 0;  // the widest ray, camera frame x / z and y / z
+  double grey_sum = 0;
   for (int v = 0; v < H; ++v) {
     auto* row = background_.ptr<cv::Vec3b>(v);
     auto* drow = depth_image_.ptr<float>(v);
+    auto* srow = surface_.ptr<unsigned char>(v);
     for (int u = 0; u < W; ++u) {
       const auto& up = undistorted[static_cast<std::size_t>(v) * W + u];
+      max_x = std::max(max_x, std::abs((up.x - Km(0, 2)) / Km(0, 0)));
+      max_y = std::max(max_y, std::abs((up.y - Km(1, 2)) / Km(1, 1)));
       const Eigen::Vector2d und(up.x, up.y);
       const Eigen::Vector3d d = ray_of(camera_, und);
-      double ft = 0;
-      cv::Vec3b c = shade_ray(scene, lights, o, d, ft);
+      const RayShade rs = shade_ray(scene, o, d);
+      const double light = surface_light(ambient_, rs.diffuse.data(), 1, lamps_, nullptr);
+      cv::Vec3b c;
+      for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<unsigned char>(rs.albedo[k] * light);
       const double r = std::hypot(u - W / 2.0, v - H / 2.0) / r_max;
       const double vignette = 1.0 - 0.28 * r * r;
       for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<unsigned char>(c[k] * vignette);
       row[u] = c;
-      drow[u] = std::isfinite(ft) ? static_cast<float>(ft * d.dot(zaxis)) : std::numeric_limits<float>::infinity();
+      srow[u] = rs.kind;
+      drow[u] = std::isfinite(rs.furniture_t) ? static_cast<float>(rs.furniture_t * d.dot(zaxis))
+                                              : std::numeric_limits<float>::infinity();
+      grey_sum += grey(cv::Vec3d(c[0], c[1], c[2]));
+      const double g = grey(rs.albedo) * vignette;
+      ambient_grey_ += g * ambient_;
+      for (std::size_t l = 0; l < nl; ++l)
+        lamp_grey_[l] += g * (1.0 - ambient_) * 1.3 * rs.diffuse[l];
+      if (keep_light) {
+        albedo_.at<cv::Vec3d>(v, u) = rs.albedo;
+        vignette_.at<double>(v, u) = vignette;
+        for (std::size_t l = 0; l < nl; ++l) lamp_diffuse_[l].at<double>(v, u) = rs.diffuse[l];
+      }
     }
+  }
+  grey_mean_ = grey_sum / (static_cast<double>(W) * H);
+  if (shadows_) {
+    const auto& g = scene.room.grid();
+    const RoomBox box{g.origin_x(), g.origin_y(), g.origin_x() + g.size_x(),
+                      g.origin_y() + g.size_y(), scene.render.ceiling_height()};
+    projector_ = std::make_unique<ShadowProjector>(camera_, box, max_x, max_y);
   }
   depth_view_.create(VH, VW, CV_32F);
   for (int v = 0; v < VH; ++v) {
@@ -329,16 +397,213 @@ void CameraRenderer::draw_parts(const std::vector<BodyPart>& parts, const cv::Ma
   }
 }
 
+double CameraRenderer::mean_grey(const std::vector<double>& lamp_levels) const {
+  if (!relit(lamp_levels)) return grey_mean_;
+  double at_start = ambient_grey_, now = ambient_grey_;
+  for (std::size_t l = 0; l < lamps_.size(); ++l) {
+    at_start += lamps_[l].level * lamp_grey_[l];
+    now += lamp_levels[l] * lamp_grey_[l];
+  }
+  return at_start > 0 ? grey_mean_ * now / at_start
+                      : now / (static_cast<double>(background_.total()));
+}
+
+bool CameraRenderer::relit(const std::vector<double>& lamp_levels) const {
+  if (lamp_levels.size() != lamps_.size()) return false;
+  for (std::size_t l = 0; l < lamps_.size(); ++l) {
+    if (lamp_levels[l] != lamps_[l].level) return true;
+  }
+  return false;
+}
+
+const cv::Mat& CameraRenderer::relit_background(const std::vector<double>& levels) const {
+  if (lamp_diffuse_.size() != lamps_.size()) return background_;  // the scene moves no lamp
+  if (!relit_.empty() && relit_levels_ == levels) return relit_;
+  relit_.create(background_.size(), CV_8UC3);
+  const std::size_t nl = lamps_.size();
+  std::vector<const double*> rows(nl);
+  std::array<double, kMaxLamps> d{};
+  for (int v = 0; v < relit_.rows; ++v) {
+    const auto* a = albedo_.ptr<cv::Vec3d>(v);
+    const auto* vg = vignette_.ptr<double>(v);
+    for (std::size_t l = 0; l < nl; ++l) rows[l] = lamp_diffuse_[l].ptr<double>(v);
+    auto* out = relit_.ptr<cv::Vec3b>(v);
+    for (int u = 0; u < relit_.cols; ++u) {
+      for (std::size_t l = 0; l < nl; ++l) d[l] = rows[l][u];
+      // As the constructor shades the room, at other levels.
+      const double light = surface_light(ambient_, d.data(), 1, lamps_, levels.data());
+      cv::Vec3b c;
+      for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<unsigned char>(a[u][k] * light);
+      for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<unsigned char>(c[k] * vg[u]);
+      out[u] = c;
+    }
+  }
+  relit_levels_ = levels;
+  return relit_;
+}
+
+double CameraRenderer::part_light_factor(const Eigen::Vector3d& p,
+                                         const std::vector<double>& levels) const {
+  // The lamps' light on the part, facing up, unshadowed.
+  std::array<double, kMaxLamps> d{};
+  for (std::size_t l = 0; l < lamps_.size(); ++l) {
+    const double dist2 = (lamps_[l].pos - p).squaredNorm();
+    d[l] = lamps_[l].power / (1.0 + 0.08 * dist2);
+  }
+  const double before = surface_light(ambient_, d.data(), 1, lamps_, nullptr);
+  const double now = surface_light(ambient_, d.data(), 1, lamps_, levels.data());
+  return before > 0 ? now / before : 1.0;
+}
+
+void CameraRenderer::draw_shadows(const std::vector<BodyPart>& parts,
+                                  const std::vector<double>& levels, cv::Mat& out) const {
+  const ShadowSettings& sh = *shadows_;
+  const cv::Rect frame(0, 0, out.cols, out.rows);
+  if (shadow_alpha_.size() != lamps_.size()) shadow_alpha_.assign(lamps_.size(), cv::Mat());
+  if (shadow_scratch_.size() != out.size()) shadow_scratch_ = cv::Mat::zeros(out.size(), CV_8UC1);
+  if (shadow_up_.size() != out.size()) shadow_up_ = cv::Mat::zeros(out.size(), CV_8UC1);
+  // The people, in the order their parts come.
+  std::vector<int> people;
+  for (const auto& p : parts) {
+    if (std::find(people.begin(), people.end(), p.person) == people.end())
+      people.push_back(p.person);
+  }
+  const double fx = camera_.K()(0, 0);
+  for (std::size_t l = 0; l < lamps_.size(); ++l) {
+    const Lamp& lamp = lamps_[l];
+    const double level = levels.size() == lamps_.size() ? levels[l] : lamp.level;
+    const double dark = (1.0 - sh.factor) * std::clamp(level, 0.0, 1.0);
+    if (!lamp.person_shadows || !(dark > 0)) continue;
+    cv::Mat& alpha = shadow_alpha_[l];
+    if (alpha.size() != out.size()) alpha = cv::Mat::zeros(out.size(), CV_8UC1);
+    cv::Rect touched;
+    for (int person : people) {
+      outline_scratch_.clear();
+      Eigen::Vector3d ground = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (const auto& part : parts) {
+        if (part.person != person) continue;
+        projector_->outlines(part, lamp.pos, sh.walls, outline_scratch_);
+        ground += part.centre;
+        ++n;
+      }
+      if (outline_scratch_.empty()) continue;
+      ground /= n;
+      ground.z() = 0;
+      const double depth = std::max(camera_.to_camera(ground).z(), 0.5);
+      const double sigma = sh.softness * fx / depth;
+      const int margin = static_cast<int>(std::ceil(3 * sigma)) + 2;
+      double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+      for (const auto& poly : outline_scratch_) {
+        for (const auto& q : poly) {
+          x0 = std::min(x0, q.x);
+          y0 = std::min(y0, q.y);
+          x1 = std::max(x1, q.x);
+          y1 = std::max(y1, q.y);
+        }
+      }
+      x0 = std::max(x0, -1.0 * margin);
+      y0 = std::max(y0, -1.0 * margin);
+      x1 = std::min(x1, static_cast<double>(out.cols + margin));
+      y1 = std::min(y1, static_cast<double>(out.rows + margin));
+      const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(x0)) - margin,
+                                    static_cast<int>(std::floor(y0)) - margin,
+                                    static_cast<int>(std::ceil(x1 - x0)) + 2 * margin + 2,
+                                    static_cast<int>(std::ceil(y1 - y0)) + 2 * margin + 2) &
+                           frame;
+      if (roi.empty()) continue;
+      // Filled and blurred at 1/k of the resolution (the edge is soft: k
+      // about sigma / 1.5), then scaled up to the ROI.
+      const int k = std::clamp(static_cast<int>(std::lround(sigma / 1.5)), 1, 16);
+      const int sw = (roi.width + k - 1) / k, sh_ = (roi.height + k - 1) / k;
+      const double scale_x = static_cast<double>(sw) / roi.width,
+                   scale_y = static_cast<double>(sh_) / roi.height;
+      cv::Mat small = shadow_scratch_(cv::Rect(0, 0, sw, sh_));
+      small.setTo(0);
+      std::vector<cv::Point> pts;
+      for (const auto& poly : outline_scratch_) {
+        pts.clear();
+        for (const auto& q : poly) {
+          // cv::resize's mapping, fixed point with 4 fractional bits; far
+          // points clamped (outlines are clipped near the field of view, so
+          // this only trims slivers outside the frame).
+          const double qx =
+              std::clamp((q.x - roi.x + 0.5) * scale_x - 0.5, -4.0 * sw - 8, 5.0 * sw + 8);
+          const double qy =
+              std::clamp((q.y - roi.y + 0.5) * scale_y - 0.5, -4.0 * sh_ - 8, 5.0 * sh_ + 8);
+          pts.emplace_back(static_cast<int>(std::lround(qx * 16)),
+                           static_cast<int>(std::lround(qy * 16)));
+        }
+        const cv::Point* p0 = pts.data();
+        const int np = static_cast<int>(pts.size());
+        cv::fillPoly(small, &p0, &np, 1, cv::Scalar(255), k > 1 ? cv::LINE_AA : cv::LINE_8, 4);
+      }
+      // Box radius for sigma / k: 2 r (r + 1) / 3 = (sigma / k)^2.
+      const double sk = sigma / k;
+      soften(small, static_cast<int>(std::lround((std::sqrt(1.0 + 6.0 * sk * sk) - 1.0) / 2.0)),
+             soften_line_);
+      cv::Mat a = alpha(roi);
+      if (k == 1) {
+        cv::max(a, small, a);
+      } else {
+        cv::resize(small, shadow_up_(cv::Rect(0, 0, roi.width, roi.height)), roi.size(), 0, 0,
+                   cv::INTER_LINEAR);
+        cv::max(a, shadow_up_(cv::Rect(0, 0, roi.width, roi.height)), a);
+      }
+      touched |= roi;
+    }
+    if (touched.empty()) continue;
+    // Darken the floor (and walls) under the shadow by 1 - dark * alpha / 255
+    // (16-bit fixed point); clear the alpha for the next frame.
+    std::array<std::uint32_t, 256> lut{};
+    for (int a = 0; a < 256; ++a)
+      lut[a] = static_cast<std::uint32_t>(std::lround(65536.0 * (1.0 - dark * a / 255.0)));
+    for (int v = touched.y; v < touched.y + touched.height; ++v) {
+      auto* am = alpha.ptr<unsigned char>(v);
+      const auto* kind = surface_.ptr<unsigned char>(v);
+      auto* px = out.ptr<unsigned char>(v);
+      for (int u = touched.x; u < touched.x + touched.width; ++u) {
+        if (am[u] == 0) continue;
+        const unsigned char k = kind[u];
+        if (k == kFloor || (sh.walls && k >= kWallX0 && k <= kWallY1)) {
+          const std::uint32_t m = lut[am[u]];
+          for (int c = 0; c < 3; ++c) {
+            auto& b = px[3 * u + c];
+            b = static_cast<unsigned char>((b * m + 32768) >> 16);
+          }
+        }
+        am[u] = 0;
+      }
+    }
+  }
+}
+
 void CameraRenderer::render_colour(const std::vector<BodyPart>& parts, double gain,
                                    std::uint64_t noise_index, cv::Mat& out) const {
-  background_.convertTo(out, CV_8UC3, gain, 0);
+  render_colour(parts, FrameLighting{gain, {}}, noise_index, out);
+}
+
+void CameraRenderer::render_colour(const std::vector<BodyPart>& parts, const FrameLighting& light,
+                                   std::uint64_t noise_index, cv::Mat& out) const {
+  const double gain = light.gain;
+  const bool changed = relit(light.lamp_levels);
+  const cv::Mat& room = changed ? relit_background(light.lamp_levels) : background_;
+  room.convertTo(out, CV_8UC3, gain, 0);
+  if (shadows_ && projector_) draw_shadows(parts, light.lamp_levels, out);
   const Eigen::Vector3d cam = camera_.centre();
+  const BodyPart* last = nullptr;  // the part whose lamp factor is `factor`
+  double factor = 1.0;
   draw_parts(parts, depth_image_, scratch_image_,
              [&](const Eigen::Vector3d& q) { return camera_.project(q); },
              [&](int u, int v, const BodyPart& part) {
                // Lit from above: brighter with height, a little darker with distance.
-               const double shade = gain * (0.72 + 0.18 * std::min(part.centre.z() / 1.8, 1.0)) /
-                                    (1.0 + 0.01 * (part.centre - cam).squaredNorm());
+               double shade = gain * (0.72 + 0.18 * std::min(part.centre.z() / 1.8, 1.0)) /
+                              (1.0 + 0.01 * (part.centre - cam).squaredNorm());
+               if (changed) {
+                 if (last != &part) factor = part_light_factor(part.centre, light.lamp_levels);
+                 last = &part;
+                 shade *= factor;
+               }
                auto& px = out.at<cv::Vec3b>(v, u);
                for (int k = 0; k < 3; ++k) px[k] = cv::saturate_cast<unsigned char>(part.bgr[k] * shade * 1.15);
              });

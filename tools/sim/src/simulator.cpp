@@ -4,17 +4,18 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <thread>
-
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <thread>
 
 #include "pomnet/metrics/csv.hpp"
+#include "pomnet/sim/lighting.hpp"
 
 namespace pomnet::sim {
 namespace {
@@ -78,6 +79,41 @@ Simulator::Simulator(Scene scene) : scene_(std::move(scene)) {
     for (int c = r.start; c < r.end; ++c) renderers_[c] = std::make_unique<CameraRenderer>(scene_, c);
   });
   uwb_ = simulate_uwb(scene_);
+  exposure_.resize(renderers_.size());
+  const int frames = scene_.frame_count();
+  for (std::size_t c = 0; c < renderers_.size(); ++c) {
+    const ExposureSettings* ae = scene_.exposure_of(scene_.cameras[c].id());
+    if (ae == nullptr) continue;
+    // The mean the camera would see at gain 1, frame by frame.
+    std::vector<double> mean(static_cast<std::size_t>(std::max(frames, 1)));
+    for (std::size_t f = 0; f < mean.size(); ++f) {
+      const double t = ns_to_seconds(scene_.frame_time(static_cast<int>(f)) - scene_.start_time_ns);
+      const LightLevels levels = light_levels(scene_, t);
+      mean[f] =
+          renderers_[c]->mean_grey(levels.lamps) * lighting_gain(scene_, c, t) * levels.global;
+    }
+    const double target = ae->target_mean.value_or(renderers_[c]->mean_grey());
+    exposure_[c] = exposure_gains(*ae, mean, target, 1.0 / scene_.fps());
+  }
+}
+
+double Simulator::exposure_gain(int frame, std::size_t camera) const {
+  const auto& g = exposure_.at(camera);
+  if (g.empty()) return 1.0;
+  return g[static_cast<std::size_t>(std::clamp(frame, 0, static_cast<int>(g.size()) - 1))];
+}
+
+FrameLighting Simulator::lighting(int frame, std::size_t camera) const {
+  const double t = ns_to_seconds(scene_.frame_time(frame) - scene_.start_time_ns);
+  FrameLighting out;
+  if (scene_.light_changes.empty()) {
+    out.gain = lighting_gain(scene_, camera, t) * exposure_gain(frame, camera);
+    return out;
+  }
+  LightLevels levels = light_levels(scene_, t);
+  out.gain = lighting_gain(scene_, camera, t) * levels.global * exposure_gain(frame, camera);
+  if (!levels.lamps_as_at_start) out.lamp_levels = std::move(levels.lamps);
+  return out;
 }
 
 metrics::TruthFrame Simulator::truth(int frame) const {
@@ -95,8 +131,10 @@ metrics::TruthFrame Simulator::truth(int frame) const {
 std::vector<BodyPart> Simulator::parts(int frame) const {
   const double t = ns_to_seconds(scene_.frame_time(frame) - scene_.start_time_ns);
   std::vector<BodyPart> all;
-  for (const auto& w : scene_.people) {
+  for (std::size_t i = 0; i < scene_.people.size(); ++i) {
+    const auto& w = scene_.people[i];
     auto p = body_parts(w, walker_state(w, t));
+    for (auto& part : p) part.person = static_cast<int>(i);
     all.insert(all.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
   }
   return all;
@@ -104,9 +142,9 @@ std::vector<BodyPart> Simulator::parts(int frame) const {
 
 void Simulator::render_colour(int frame, std::size_t camera, const std::vector<BodyPart>& parts,
                               cv::Mat& out) const {
-  const double t = ns_to_seconds(scene_.frame_time(frame) - scene_.start_time_ns);
-  renderers_.at(camera)->render_colour(parts, lighting_gain(scene_, camera, t),
-                                       mix(scene_.seed, camera, static_cast<std::uint64_t>(frame)), out);
+  renderers_.at(camera)->render_colour(parts, lighting(frame, camera),
+                                       mix(scene_.seed, camera, static_cast<std::uint64_t>(frame)),
+                                       out);
 }
 
 void Simulator::render_mask(int, std::size_t camera, const std::vector<BodyPart>& parts, cv::Mat& out) const {
@@ -144,6 +182,37 @@ Result<RunStats> run_simulation(const Simulator& sim, const OutputOptions& opt, 
     m << "\npeople:";
     for (const auto& w : scene.people) m << ' ' << w.id << (w.tag.empty() ? "" : "(tag " + w.tag + ")");
     m << "\nuwb_readings: " << sim.uwb().size() << "\n";
+    // The hard-room features, only when the scenario sets them.
+    bool pauses = false;
+    for (const auto& w : scene.people) pauses = pauses || !w.stops.empty();
+    if (pauses) {
+      m << "pauses:";
+      for (const auto& w : scene.people) {
+        for (const auto& st : w.stops)
+          m << ' ' << w.id << '@' << st.at << "m+" << st.duration << 's';
+      }
+      m << '\n';
+    }
+    if (!scene.light_changes.empty()) {
+      m << "light_events:";
+      for (const auto& c : scene.light_changes) {
+        m << ' '
+          << (c.lamp < 0 ? std::string("global")
+                         : scene.lamps[static_cast<std::size_t>(c.lamp)].name)
+          << '@' << c.time << "s=" << c.level;
+      }
+      m << '\n';
+    }
+    if (scene.person_shadows)
+      m << "person_shadows: factor " << scene.person_shadows->factor << '\n';
+    if (!scene.exposure.empty()) {
+      m << "auto_exposure:";
+      for (const auto& id : cam_ids) {
+        if (const auto* e = scene.exposure_of(id))
+          m << ' ' << id << "(tau " << e->time_constant << " s)";
+      }
+      m << '\n';
+    }
     std::ofstream u(opt.out_dir / "uwb.csv");
     u << metrics::kUwbHeader << '\n';
     for (const auto& r : sim.uwb()) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pomnet::sim {
 namespace {
@@ -36,6 +37,12 @@ void point_at(const Walker& w, double s, Eigen::Vector2d& pos, Eigen::Vector2d& 
 
 }  // namespace
 
+namespace {
+
+constexpr double kGaitEase = 0.4;  // s: the stride fades out before a stop and back in after it
+
+}  // namespace
+
 WalkerState walker_state(const Walker& w, double t) {
   WalkerState st;
   const double len = path_length(w);
@@ -44,7 +51,39 @@ WalkerState walker_state(const Walker& w, double t) {
     return st;
   }
   st.moving = true;
-  st.distance = w.speed * t;
+  // Metres walked: walking time (t less the stops already made) * speed.
+  double walked_before = 0;  // metres at the end of the last stop made
+  double resumed = 0;        // when the walker set off after it (s)
+  bool after_stop = false;
+  double until = std::numeric_limits<double>::infinity();  // s to the next stop
+  bool done = false;
+  for (const Stop& stop : w.stops) {
+    const double arrive = resumed + (stop.at - walked_before) / w.speed;
+    if (t < arrive) {
+      until = arrive - t;
+      break;
+    }
+    if (t < arrive + stop.duration) {
+      const double in = t - arrive;
+      st.distance = stop.at;
+      st.moving = false;
+      st.paused = true;
+      st.gait = 0;
+      const double envelope = std::clamp(std::min(in, stop.duration - in), 0.0, 1.0);
+      st.lean = stop.sway * std::sin(2 * M_PI * in / stop.sway_period) * envelope;
+      done = true;
+      break;
+    }
+    walked_before = stop.at;
+    resumed = arrive + stop.duration;
+    after_stop = true;
+  }
+  if (!done) {
+    st.distance = walked_before + w.speed * (t - resumed);
+    const double since = after_stop ? t - resumed : std::numeric_limits<double>::infinity();
+    if (since < kGaitEase || until < kGaitEase)
+      st.gait = std::max(0.0, std::min(since, until)) / kGaitEase;
+  }
   double s = w.start_offset + st.distance;
   Eigen::Vector2d dir;
   if (w.closed) {
@@ -65,6 +104,25 @@ WalkerState walker_state(const Walker& w, double t) {
   return st;
 }
 
+double distance_to_point(const Walker& w, std::size_t point, double from) {
+  const double len = path_length(w);
+  if (w.path.size() < 2 || len <= 0 || point >= w.path.size()) return from;
+  double a = 0;  // arc length of the point from path[0]
+  for (std::size_t i = 1; i <= point; ++i) a += (w.path[i] - w.path[i - 1]).norm();
+  // Candidate positions along the walk: a on each lap; on an open path also
+  // 2 len - a (the way back).
+  const double lap = w.closed ? len : 2 * len;
+  auto first = [&](double pos) {
+    double d = pos - w.start_offset;
+    d -= lap * std::floor((d - from) / lap);  // the first d >= from
+    if (d < from) d += lap;
+    return d;
+  };
+  double best = first(a);
+  if (!w.closed) best = std::min(best, first(2 * len - a));
+  return best;
+}
+
 std::vector<BodyPart> body_parts(const Walker& w, const WalkerState& st) {
   const double H = w.height;
   const Eigen::Vector3d f(std::cos(st.heading), std::sin(st.heading), 0);  // forward
@@ -73,10 +131,14 @@ std::vector<BodyPart> body_parts(const Walker& w, const WalkerState& st) {
   const Eigen::Vector3d base(st.pos.x(), st.pos.y(), 0);
   const double leg = 0.48 * H;
   const double cycle = st.moving ? 2.0 * M_PI * st.distance / (2.0 * w.step_length) : 0.0;
-  const double swing = st.moving ? 0.45 * std::sin(cycle) : 0.0;  // radians, left leg forward > 0
+  double swing = st.moving ? 0.45 * std::sin(cycle) : 0.0;  // radians, left leg forward > 0
+  if (st.gait != 1.0) swing *= st.gait;
   const double drop = leg * (1.0 - std::cos(swing));
   std::vector<BodyPart> parts;
   auto finish = [&](BodyPart p) {
+    if (st.lean != 0) {
+      for (auto& q : p.points) q += (st.lean * q.z() / H) * l;  // a shear about the ankles
+    }
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const auto& q : p.points) c += q;
     p.centre = c / static_cast<double>(p.points.size());

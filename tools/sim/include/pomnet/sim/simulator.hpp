@@ -4,9 +4,13 @@
 //
 // Output folder (all times UTC ns, shared: frame f is at
 // start_time_ns + round(f * 1e9 / fps) in every file):
-//   manifest.txt          what was simulated (key: value lines)
+//   manifest.txt          what was simulated (key: value lines; pauses,
+//                         light_events, person_shadows, auto_exposure only
+//                         when the scenario sets them)
 //   frames.csv            frame,time_ns
-//   truth.csv             frame,time_ns,person,tag,x,y   (ground points, room m)
+//   truth.csv             frame,time_ns,person,tag,x,y   (ground points, room m;
+//                         person: Person.id, tag: the UWB tag id worn, empty
+//                         when none; paused people stay in it, standing)
 //   uwb.csv               tag,time_ns,x,y,z,sigma        (RTLS frame)
 //   video/<camera>.avi    captured colour video, MJPG (unless no video)
 //   frames/<camera>/<frame:06>.png   the same frames as PNG (when asked)
@@ -35,7 +39,8 @@ namespace pomnet::sim {
 class Simulator {
  public:
   // Ray-casts each camera's static room (about a second for four 640x480
-  // cameras) and draws all UWB readings.
+  // cameras), draws all UWB readings and runs the cameras' auto-exposure
+  // over every frame.
   explicit Simulator(Scene scene);
 
   const Scene& scene() const { return scene_; }
@@ -45,8 +50,14 @@ class Simulator {
 
   // Where everyone is at a frame.
   metrics::TruthFrame truth(int frame) const;
-  // Everyone's body parts at a frame.
+  // Everyone's body parts at a frame (BodyPart::person set).
   std::vector<BodyPart> parts(int frame) const;
+  // One camera's light at a frame: lighting drift x global level x
+  // auto-exposure gain, and the lamps' levels.
+  FrameLighting lighting(int frame, std::size_t camera) const;
+  // The camera's auto-exposure gain at a frame (1 without auto-exposure;
+  // frames past the end keep the last gain).
+  double exposure_gain(int frame, std::size_t camera) const;
   // One camera's captured colour frame and ideal mask. Safe to call from one
   // thread per camera at a time.
   void render_colour(int frame, std::size_t camera, const std::vector<BodyPart>& parts, cv::Mat& out) const;
@@ -57,6 +68,7 @@ class Simulator {
   Scene scene_;
   std::vector<std::unique_ptr<CameraRenderer>> renderers_;
   std::vector<UwbReading> uwb_;
+  std::vector<std::vector<double>> exposure_;  // per camera, per frame; empty: fixed gain
 };
 
 struct OutputOptions {
