@@ -1,5 +1,6 @@
 add_subdirectory(pom)
 add_subdirectory(align)
+add_subdirectory(track)
 add_subdirectory(core)
 add_subdirectory(server)
 

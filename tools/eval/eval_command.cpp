@@ -1,5 +1,7 @@
 // pomnet eval: score detections or UWB readings against ground truth with the
-// seed paper's metrics and CLEAR MODA/MODP (see pomnet/metrics/metrics.hpp).
+// seed paper's metrics and CLEAR MODA/MODP (see pomnet/metrics/metrics.hpp),
+// and tracks with CLEAR MOT, IDF1 and tag-id accuracy (tracking.hpp).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -10,12 +12,13 @@
 #include "pomnet/metrics/csv.hpp"
 #include "pomnet/metrics/metrics.hpp"
 #include "pomnet/metrics/report.hpp"
+#include "pomnet/metrics/tracking.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace pomnet::tools {
 namespace {
 
-constexpr const char* kUsage = R"(usage: pomnet eval --truth FILE --estimates FILE [--kind pom|uwb] [--label NAME]
+constexpr const char* kUsage = R"(usage: pomnet eval --truth FILE --estimates FILE [--kind pom|uwb|tracks] [--label NAME]
                    [--estimates FILE [--kind ...] [--label ...]]... [options]
 
 Scores one or more systems against ground truth with the seed paper's metrics
@@ -23,20 +26,27 @@ Scores one or more systems against ground truth with the seed paper's metrics
 inliers, phantom / missing / inaccurate detections) and the CLEAR detection
 metrics (MODA, MODP, precision, recall with Hungarian matching within a
 radius). Prints a table with one column per system, laid out like the seed's
-Tables II and III.
+Tables II and III. Track files (--kind tracks) get a second table: CLEAR MOT
+(MOTA, MOTP, false positives, misses, ID switches, fragmentations, mostly
+tracked / lost; previous correspondences kept while within the radius), the ID
+measures IDF1, IDP, IDR (whole trajectories matched one-to-one), and tag-id
+accuracy (matched track-frames whose track wears the person's tag, among those
+wearing one) with its coverage, per radius.
 
 Systems:
   --estimates FILE     a system's output; starts a new column. --kind and
                        --label after it (before the next --estimates) apply to it.
-  --kind pom|uwb       pom (default): FILE is a detections CSV, matched to the
+  --kind pom|uwb|tracks
+                       pom (default): FILE is a detections CSV, matched to the
                        truth by nearest point (no identity). uwb: FILE is a UWB
                        log, each truth point takes the reading of its own tag
-                       nearest in time within --uwb-window.
+                       nearest in time within --uwb-window. tracks: FILE is a
+                       tracks CSV, matched by frame number.
   --label NAME         the column name (default: the file name).
 
 Options:
   --truth FILE             ground truth CSV (required)
-  --out-csv FILE           write the table's numbers as CSV (metric,<label>...)
+  --out-csv FILE           write the pom/uwb table's numbers as CSV (metric,<label>...)
   --cdf FILE               write the error CDF as SVG: (a) all errors, (b) inliers
   --inlier-threshold M     inlier / phantom / missing distance, m (default 1.0)
   --radius M               CLEAR matching radius, m; repeatable (default 0.5 and 1)
@@ -45,6 +55,10 @@ Options:
                            or by nearest time_ns within --time-tolerance
   --time-tolerance S       for --match time, s (default 0.02)
   --min-p P                ignore detections with p below P (default 0: keep all)
+  --include-lost           tracks: score the rows of lost tracks too (default:
+                           confirmed only)
+  --include-tentative      tracks: score the rows of tentative tracks too
+  --tracks-csv FILE        write the tracking table's numbers as CSV
   --help                   this text
 
 Files (CSV, one header line exactly as below, then one record a line; blank
@@ -58,13 +72,18 @@ coordinates room metres):
                  --match time; p empty means 1; tag empty when none.
   UWB log        tag,time_ns,x,y,z,sigma
                  one row per reading; sigma the reported standard error, m.
+  tracks         frame,time_ns,track,x,y,tag,state
+                 one row per track per frame; tag empty when the track wears
+                 none; state tentative, confirmed or lost (empty: confirmed).
 Only frames present in the truth file are scored; detections in other frames
 are counted as ignored.
 )";
 
+enum class Kind { Pom, Uwb, Tracks };
+
 struct System {
   std::string path;
-  metrics::EstimateKind kind = metrics::EstimateKind::Pom;
+  Kind kind = Kind::Pom;
   std::string label;
 };
 
@@ -94,11 +113,12 @@ bool write_file(const std::string& path, const std::string& text) {
 }  // namespace
 
 int run_eval(int argc, char** argv) {
-  std::string truth_path, out_csv, cdf_path;
+  std::string truth_path, out_csv, cdf_path, tracks_csv;
   std::vector<System> systems;
   metrics::EvalOptions options;
+  metrics::TrackEvalOptions track_options;
   bool radii_given = false;
-  metrics::EstimateKind default_kind = metrics::EstimateKind::Pom;
+  Kind default_kind = Kind::Pom;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     auto value = [&](const char*& out) {
@@ -130,13 +150,15 @@ int run_eval(int argc, char** argv) {
       systems.push_back(System{v, default_kind, ""});
     } else if (a == "--kind") {
       if (!value(v)) return 2;
-      metrics::EstimateKind k;
+      Kind k;
       if (std::string_view(v) == "pom") {
-        k = metrics::EstimateKind::Pom;
+        k = Kind::Pom;
       } else if (std::string_view(v) == "uwb") {
-        k = metrics::EstimateKind::Uwb;
+        k = Kind::Uwb;
+      } else if (std::string_view(v) == "tracks") {
+        k = Kind::Tracks;
       } else {
-        std::fprintf(stderr, "pomnet eval: --kind must be pom or uwb, not '%s'\n", v);
+        std::fprintf(stderr, "pomnet eval: --kind must be pom, uwb or tracks, not '%s'\n", v);
         return 2;
       }
       (systems.empty() ? default_kind : systems.back().kind) = k;
@@ -150,6 +172,13 @@ int run_eval(int argc, char** argv) {
     } else if (a == "--out-csv") {
       if (!value(v)) return 2;
       out_csv = v;
+    } else if (a == "--tracks-csv") {
+      if (!value(v)) return 2;
+      tracks_csv = v;
+    } else if (a == "--include-lost") {
+      track_options.include_lost = true;
+    } else if (a == "--include-tentative") {
+      track_options.include_tentative = true;
     } else if (a == "--cdf") {
       if (!value(v)) return 2;
       cdf_path = v;
@@ -186,15 +215,50 @@ int run_eval(int argc, char** argv) {
     std::fprintf(stderr, "pomnet eval: --truth and at least one --estimates are required (see --help)\n");
     return 2;
   }
+  auto is_tracks = [](const System& s) { return s.kind == Kind::Tracks; };
+  const bool any_tracks = std::any_of(systems.begin(), systems.end(), is_tracks);
+  const bool any_detections = !std::all_of(systems.begin(), systems.end(), is_tracks);
+  if ((!out_csv.empty() || !cdf_path.empty()) && !any_detections) {
+    std::fprintf(stderr,
+                 "pomnet eval: --out-csv and --cdf are for pom and uwb systems; use --tracks-csv for tracks\n");
+    return 2;
+  }
+  if (!tracks_csv.empty() && !any_tracks) {
+    std::fprintf(stderr, "pomnet eval: --tracks-csv needs a --kind tracks system\n");
+    return 2;
+  }
   auto truth = metrics::read_truth_file(truth_path);
   if (!truth) {
     std::fprintf(stderr, "pomnet eval: %s\n", truth.error().c_str());
     return 1;
   }
+  track_options.radii_m = options.clear_radii_m;
   std::vector<metrics::Evaluation> results;
+  std::vector<metrics::TrackEvaluation> track_results;
   for (const auto& s : systems) {
+    const std::string label = s.label.empty() ? stem(s.path) : s.label;
+    if (s.kind == Kind::Tracks) {
+      auto rows = metrics::read_tracks_file(s.path);
+      if (!rows) {
+        std::fprintf(stderr, "pomnet eval: %s\n", rows.error().c_str());
+        return 1;
+      }
+      auto r = metrics::evaluate_tracks(*truth, *rows, track_options);
+      if (!r) {
+        std::fprintf(stderr, "pomnet eval: %s: %s\n", s.path.c_str(), r.error().c_str());
+        return 1;
+      }
+      r->label = label;
+      if (r->ignored_points > 0) {
+        std::fprintf(stderr,
+                     "pomnet eval: %s: %ld track rows ignored (not in a truth frame, or a state not scored)\n",
+                     s.path.c_str(), r->ignored_points);
+      }
+      track_results.push_back(std::move(r).value());
+      continue;
+    }
     Result<metrics::Evaluation> r = Status::error("");
-    if (s.kind == metrics::EstimateKind::Uwb) {
+    if (s.kind == Kind::Uwb) {
       auto log = metrics::read_uwb_file(s.path);
       if (!log) {
         std::fprintf(stderr, "pomnet eval: %s\n", log.error().c_str());
@@ -213,19 +277,24 @@ int run_eval(int argc, char** argv) {
       std::fprintf(stderr, "pomnet eval: %s: %s\n", s.path.c_str(), r.error().c_str());
       return 1;
     }
-    r->label = s.label.empty() ? stem(s.path) : s.label;
+    r->label = label;
     if (r->ignored_detections > 0) {
       std::fprintf(stderr, "pomnet eval: %s: %ld detections ignored (not in a truth frame or below --min-p)\n",
                    s.path.c_str(), r->ignored_detections);
     }
     results.push_back(std::move(r).value());
   }
-  std::fputs(metrics::format_table(results).c_str(), stdout);
+  if (!results.empty()) std::fputs(metrics::format_table(results).c_str(), stdout);
+  if (!track_results.empty()) {
+    if (!results.empty()) std::fputs("\n", stdout);
+    std::fputs(metrics::format_tracks_table(track_results).c_str(), stdout);
+  }
   if (!out_csv.empty() && !write_file(out_csv, metrics::format_csv(results))) return 1;
   if (!cdf_path.empty() &&
       !write_file(cdf_path, metrics::cdf_svg(results, options.inlier_threshold_m))) {
     return 1;
   }
+  if (!tracks_csv.empty() && !write_file(tracks_csv, metrics::format_tracks_csv(track_results))) return 1;
   return 0;
 }
 

@@ -213,6 +213,53 @@ Result<std::vector<UwbSample>> parse_uwb_log(std::istream& in, const std::string
   return out;
 }
 
+const char* to_string(TrackPointState s) {
+  switch (s) {
+    case TrackPointState::Tentative: return "tentative";
+    case TrackPointState::Confirmed: return "confirmed";
+    case TrackPointState::Lost: return "lost";
+  }
+  return "?";
+}
+
+Result<std::vector<TrackPoint>> parse_tracks(std::istream& in, const std::string& name) {
+  Reader r(in, name, kTracksHeader, 7);
+  std::vector<TrackPoint> out;
+  std::map<std::pair<std::int64_t, std::string>, std::size_t> seen;  // (frame, track) -> line
+  Status st = r.run([&](const std::vector<std::string_view>& f) -> Status {
+    TrackPoint t;
+    if (auto s = r.integer(f[0], "frame", t.frame); !s.ok()) return s;
+    if (t.frame < 0) return r.error("field 'frame' is negative");
+    std::int64_t time = 0;
+    if (auto s = r.integer(f[1], "time_ns", time); !s.ok()) return s;
+    t.time_ns = time;
+    if (f[2].empty()) return r.error("field 'track' is empty");
+    t.track = std::string(f[2]);
+    if (auto s = r.number(f[3], "x", t.pos.x); !s.ok()) return s;
+    if (auto s = r.number(f[4], "y", t.pos.y); !s.ok()) return s;
+    t.tag = std::string(f[5]);
+    if (f[6].empty() || f[6] == "confirmed") {
+      t.state = TrackPointState::Confirmed;
+    } else if (f[6] == "tentative") {
+      t.state = TrackPointState::Tentative;
+    } else if (f[6] == "lost") {
+      t.state = TrackPointState::Lost;
+    } else {
+      return r.error("field 'state' must be tentative, confirmed or lost, not '" + std::string(f[6]) +
+                     "'");
+    }
+    auto [it, inserted] = seen.try_emplace({t.frame, t.track}, r.line_no());
+    if (!inserted) {
+      return r.error("track '" + t.track + "' appears twice in frame " + std::to_string(t.frame) +
+                     " (also on line " + std::to_string(it->second) + ")");
+    }
+    out.push_back(std::move(t));
+    return Status::ok_status();
+  });
+  if (!st.ok()) return st;
+  return out;
+}
+
 Result<GroundTruth> read_truth_file(const std::string& path) {
   return read_file<GroundTruth>(path, [](std::istream& in, const std::string& n) { return parse_truth(in, n); });
 }
@@ -223,6 +270,10 @@ Result<std::vector<Detection>> read_detections_file(const std::string& path) {
 Result<std::vector<UwbSample>> read_uwb_file(const std::string& path) {
   return read_file<std::vector<UwbSample>>(
       path, [](std::istream& in, const std::string& n) { return parse_uwb_log(in, n); });
+}
+Result<std::vector<TrackPoint>> read_tracks_file(const std::string& path) {
+  return read_file<std::vector<TrackPoint>>(
+      path, [](std::istream& in, const std::string& n) { return parse_tracks(in, n); });
 }
 
 namespace {
@@ -264,6 +315,14 @@ void write_uwb_row(std::ostream& out, const UwbSample& s) {
   out << ',';
   put(out, s.sigma);
   out << '\n';
+}
+
+void write_track_row(std::ostream& out, const TrackPoint& t) {
+  out << t.frame << ',' << t.time_ns << ',' << t.track << ',';
+  put(out, t.pos.x);
+  out << ',';
+  put(out, t.pos.y);
+  out << ',' << t.tag << ',' << to_string(t.state) << '\n';
 }
 
 }  // namespace pomnet::metrics

@@ -127,16 +127,17 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-std::string format_table(const std::vector<Evaluation>& systems) {
-  const auto rows = rows_of(systems);
+namespace {
+
+std::string table_text(const std::vector<std::string>& labels, const std::vector<Row>& rows) {
   std::size_t name_w = 0;
   for (const auto& r : rows) name_w = std::max(name_w, r.table_name.size());
   std::vector<std::size_t> col_w;
-  for (const auto& e : systems) col_w.push_back(std::max<std::size_t>(e.label.size(), 8));
+  for (const auto& l : labels) col_w.push_back(std::max<std::size_t>(l.size(), 8));
   std::ostringstream out;
   out << std::string(name_w, ' ');
-  for (std::size_t i = 0; i < systems.size(); ++i) {
-    out << "  " << std::string(col_w[i] - systems[i].label.size(), ' ') << systems[i].label;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    out << "  " << std::string(col_w[i] - labels[i].size(), ' ') << labels[i];
   }
   out << '\n';
   for (const auto& r : rows) {
@@ -154,18 +155,112 @@ std::string format_table(const std::vector<Evaluation>& systems) {
   return out.str();
 }
 
-std::string format_csv(const std::vector<Evaluation>& systems) {
+std::string csv_text(const std::vector<std::string>& labels, const std::vector<Row>& rows) {
   std::ostringstream out;
   out << "metric";
-  for (const auto& e : systems) out << ',' << csv_field(e.label);
+  for (const auto& l : labels) out << ',' << csv_field(l);
   out << '\n';
-  for (const auto& r : rows_of(systems)) {
+  for (const auto& r : rows) {
     if (r.csv.empty()) continue;
     out << r.csv_name;
     for (const auto& v : r.csv) out << ',' << v;
     out << '\n';
   }
   return out.str();
+}
+
+template <typename E>
+std::vector<std::string> labels_of(const std::vector<E>& systems) {
+  std::vector<std::string> out;
+  for (const auto& e : systems) out.push_back(e.label);
+  return out;
+}
+
+// The tracking table: counts, then per radius CLEAR MOT, the ID measures
+// and the tag-id accuracy.
+std::vector<Row> track_rows_of(const std::vector<TrackEvaluation>& systems) {
+  std::vector<Row> rows;
+  auto add = [&](std::string tname, std::string cname, auto value_of, int digits, bool percent) {
+    Row r{std::move(tname), std::move(cname), {}, {}};
+    for (const auto& e : systems) {
+      const double v = value_of(e);
+      if (std::isnan(v)) {
+        r.table.push_back("/");
+        r.csv.push_back("");
+      } else {
+        r.table.push_back(fixed(percent ? v * 100.0 : v, percent ? 1 : digits));
+        r.csv.push_back(fixed(v, digits));
+      }
+    }
+    rows.push_back(std::move(r));
+  };
+  auto section = [&](std::string title) { rows.push_back(Row{std::move(title), "", {}, {}}); };
+  auto count = [](long v) { return static_cast<double>(v); };
+  add("frames", "frames", [&](const TrackEvaluation& e) { return count(e.frames); }, 0, false);
+  add("ground-truth points", "truth_points", [&](const TrackEvaluation& e) { return count(e.truth_points); }, 0, false);
+  add("track points", "track_points", [&](const TrackEvaluation& e) { return count(e.track_points); }, 0, false);
+  add("people", "people", [&](const TrackEvaluation& e) { return count(e.people); }, 0, false);
+  add("tracks", "tracks", [&](const TrackEvaluation& e) { return count(e.tracks); }, 0, false);
+  std::vector<double> radii;
+  for (const auto& e : systems) {
+    for (const auto& c : e.scores) {
+      if (std::find(radii.begin(), radii.end(), c.radius_m) == radii.end()) radii.push_back(c.radius_m);
+    }
+  }
+  for (double r : radii) {
+    const std::string rn = radius_name(r);
+    auto score_of = [r](const TrackEvaluation& e) -> const MotScore* {
+      for (const auto& c : e.scores) {
+        if (c.radius_m == r) return &c;
+      }
+      return nullptr;
+    };
+    auto field = [&](std::string tname, std::string cname, auto member, int digits, bool percent) {
+      add(std::move(tname), std::move(cname) + "@" + rn, [&, member](const TrackEvaluation& e) {
+        const MotScore* c = score_of(e);
+        return c ? static_cast<double>(c->*member) : std::nan("");
+      }, digits, percent);
+    };
+    section("CLEAR MOT, matching within " + rn + " m");
+    field("  MOTA [%]", "mota", &MotScore::mota, 4, true);
+    field("  MOTP [m]", "motp_m", &MotScore::motp_m, 3, false);
+    field("  false positives", "fp", &MotScore::fp, 0, false);
+    field("  misses", "fn", &MotScore::fn, 0, false);
+    field("  ID switches", "id_switches", &MotScore::id_switches, 0, false);
+    field("  fragmentations", "fragmentations", &MotScore::fragmentations, 0, false);
+    field("  mostly tracked", "mostly_tracked", &MotScore::mostly_tracked, 0, false);
+    field("  partially tracked", "partially_tracked", &MotScore::partially_tracked, 0, false);
+    field("  mostly lost", "mostly_lost", &MotScore::mostly_lost, 0, false);
+    section("ID measures within " + rn + " m");
+    field("  IDF1 [%]", "idf1", &MotScore::idf1, 4, true);
+    field("  IDP [%]", "idp", &MotScore::idp, 4, true);
+    field("  IDR [%]", "idr", &MotScore::idr, 4, true);
+    section("tag id within " + rn + " m");
+    add("  tag accuracy [%]", "tag_accuracy@" + rn, [&](const TrackEvaluation& e) {
+      const MotScore* c = score_of(e);
+      return c && c->tag_bound > 0 ? c->tag_accuracy : std::nan("");
+    }, 4, true);
+    field("  tag coverage [%]", "tag_coverage", &MotScore::tag_coverage, 4, true);
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::string format_table(const std::vector<Evaluation>& systems) {
+  return table_text(labels_of(systems), rows_of(systems));
+}
+
+std::string format_csv(const std::vector<Evaluation>& systems) {
+  return csv_text(labels_of(systems), rows_of(systems));
+}
+
+std::string format_tracks_table(const std::vector<TrackEvaluation>& systems) {
+  return table_text(labels_of(systems), track_rows_of(systems));
+}
+
+std::string format_tracks_csv(const std::vector<TrackEvaluation>& systems) {
+  return csv_text(labels_of(systems), track_rows_of(systems));
 }
 
 std::string cdf_svg(const std::vector<Evaluation>& systems, double inlier_threshold_m) {

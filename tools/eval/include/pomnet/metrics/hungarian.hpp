@@ -1,28 +1,13 @@
 #pragma once
-// Minimum-cost assignment (the Hungarian algorithm, Kuhn-Munkres with
-// potentials, O(n^2 m) for an n x m matrix, n <= m; O(n^3) when square).
+// The Hungarian solver of pomnet::track (fusion-server/track), under the
+// names pomnet::metrics has always used. One implementation in the tree.
 
-#include <vector>
-
-#include "pomnet/status.hpp"
+#include "pomnet/track/hungarian.hpp"
 
 namespace pomnet::metrics {
 
-// A rows x cols cost matrix, row-major.
-struct CostMatrix {
-  int rows = 0;
-  int cols = 0;
-  std::vector<double> cost;  // rows * cols finite values
-  double at(int r, int c) const { return cost[static_cast<std::size_t>(r) * cols + c]; }
-};
-
-// The assignment of min(rows, cols) pairs with the least total cost:
-// row_to_col[r] is the column of row r, or -1 when r is left unassigned
-// (only when rows > cols). Fails on a size mismatch or a non-finite cost.
-struct Assignment {
-  std::vector<int> row_to_col;
-  double total_cost = 0;
-};
-Result<Assignment> hungarian(const CostMatrix& m);
+using track::Assignment;
+using track::CostMatrix;
+using track::hungarian;
 
 }  // namespace pomnet::metrics

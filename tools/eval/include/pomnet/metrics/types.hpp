@@ -1,7 +1,7 @@
 #pragma once
 // The data that pomnet eval scores: ground truth per frame, detections (from
 // the fusion server or `pomnet pom`) and UWB readings (the simulator's or a
-// gateway's log). Coordinates are room metres.
+// gateway's log), and tracks (a tracker's output). Coordinates are room metres.
 
 #include <cstdint>
 #include <string>
@@ -53,6 +53,17 @@ struct UwbSample {
   double y = 0;
   double z = 0;
   double sigma = 0;  // reported standard error, m
+};
+
+// A tracker's output: one track at one frame.
+enum class TrackPointState { Tentative, Confirmed, Lost };
+struct TrackPoint {
+  std::int64_t frame = 0;
+  TimeNs time_ns = 0;
+  std::string track;  // the track's id
+  Point2 pos;
+  std::string tag;  // the tag the track wears; empty when none
+  TrackPointState state = TrackPointState::Confirmed;
 };
 
 }  // namespace pomnet::metrics

@@ -1,11 +1,11 @@
-#include "pomnet/metrics/hungarian.hpp"
+#include "pomnet/track/hungarian.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
-namespace pomnet::metrics {
+namespace pomnet::track {
 namespace {
 
 // Kuhn-Munkres with row/column potentials (shortest augmenting paths) for
@@ -92,4 +92,4 @@ Result<Assignment> hungarian(const CostMatrix& m) {
   return a;
 }
 
-}  // namespace pomnet::metrics
+}  // namespace pomnet::track
