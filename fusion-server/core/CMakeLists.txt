@@ -1,7 +1,7 @@
 # pomnet::fusion — one room's fusion (decode, align, UWB term, POM,
 # detections, tag association) without DDS.
 pomnet_library(NAME fusion SOURCES src/room_fusion.cpp
-  PUBLIC_DEPS pomnet::align pomnet::config pomnet::geometry pomnet::pom pomnet::status_registry
+  PUBLIC_DEPS pomnet::align pomnet::config pomnet::geometry pomnet::pom pomnet::status_registry pomnet::track
   PRIVATE_DEPS pomnet::rle opencv_imgcodecs)
 
 # pomnet::fusion_offline — the fusion on files (masks, frame times, UWB log),

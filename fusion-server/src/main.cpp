@@ -73,6 +73,8 @@ Offline mode (no DDS; deterministic, byte-identical output on every run):
                         UWB readings, in log-time order, arrival = log time; re-solve it
                         with other options (--no-uwb, --solver, ...)
   --estimates FILE      where to write the detections CSV (frame,time_ns,x,y,p,tag)
+  --tracks FILE         also write the tracks after every set (frame,time_ns,track,x,y,tag,state;
+                        `pomnet eval --kind tracks` scores it)
 
 Other:
   --log-level LEVEL     trace, debug, info, warn, error (default info)
@@ -95,7 +97,7 @@ struct Args {
   std::optional<double> duration_s;
   spdlog::level::level_enum log_level = spdlog::level::info;
   bool offline = false;
-  std::string sim_dir, masks, frame_times, uwb, estimates, mcap;
+  std::string sim_dir, masks, frame_times, uwb, estimates, tracks, mcap;
   bool image_masks_undistorted = false;
 };
 
@@ -173,6 +175,8 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       a.uwb = value;
     } else if (arg == "--estimates") {
       a.estimates = value;
+    } else if (arg == "--tracks") {
+      a.tracks = value;
     } else if (arg == "--mcap") {
       a.mcap = value;
     } else {
@@ -248,8 +252,17 @@ int run_offline(const Args& a, const pomnet::config::Room& room) {
     std::fprintf(stderr, "pomnet-fusion-server: %s: cannot write\n", a.estimates.c_str());
     return 1;
   }
-  const auto summary = a.mcap.empty() ? pomnet::fusion::run_offline(**fusion, input, out)
-                                      : pomnet::fusion::run_offline_mcap(**fusion, room.id(), a.mcap, out);
+  std::ofstream tracks_out;
+  if (!a.tracks.empty()) {
+    tracks_out.open(a.tracks);
+    if (!tracks_out) {
+      std::fprintf(stderr, "pomnet-fusion-server: %s: cannot write\n", a.tracks.c_str());
+      return 1;
+    }
+  }
+  std::ostream* tracks = a.tracks.empty() ? nullptr : &tracks_out;
+  const auto summary = a.mcap.empty() ? pomnet::fusion::run_offline(**fusion, input, out, tracks)
+                                      : pomnet::fusion::run_offline_mcap(**fusion, room.id(), a.mcap, out, tracks);
   if (!summary) {
     std::fprintf(stderr, "pomnet-fusion-server: %s\n", summary.error().c_str());
     return 1;

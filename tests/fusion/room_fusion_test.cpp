@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,43 @@ TEST_F(RoomFusionTest, AFreshTagReadingNamesTheDetection) {
     EXPECT_EQ(d.person, is_alice ? "alice" : "bob");
   }
   EXPECT_EQ(sets[0].tags_used.size(), 2u);
+}
+
+// Alice walks with tag 7 for 2 s at 25 sets/s, bob without a tag: two
+// confirmed tracks, alice's wearing tag 7 (and named), each one id throughout.
+TEST_F(RoomFusionTest, TracksFollowPeopleAndBindTheirTag) {
+  std::set<std::uint64_t> alice_ids, bob_ids;
+  SetResult last;
+  for (int i = 0; i < 50; ++i) {
+    const TimeNs t = ms(1000 + 40 * i);
+    const Eigen::Vector2d alice(1.0 + 0.02 * i, 2.4), bob(3.1, 0.9 + 0.01 * i);
+    if (i % 3 == 0) {
+      ASSERT_TRUE(fusion_->add_uwb({"7", {}, t - ms(5), alice.x() + 0.05, alice.y() - 0.05, 1.0, 0.15}));
+    }
+    auto sets = one_set({alice, bob}, t);
+    ASSERT_EQ(sets.size(), 1u);
+    last = sets[0];
+    if (i < 10) continue;  // births need 3 of 5 sets
+    for (const auto& t_out : last.tracks) {
+      if (t_out.track.state != track::TrackState::confirmed) continue;
+      const bool near_alice = std::hypot(t_out.track.x - alice.x(), t_out.track.y - alice.y()) < 0.3;
+      (near_alice ? alice_ids : bob_ids).insert(t_out.track.id);
+    }
+  }
+  EXPECT_EQ(alice_ids.size(), 1u);
+  EXPECT_EQ(bob_ids.size(), 1u);
+  ASSERT_EQ(last.tracks.size(), 2u);
+  for (const auto& t_out : last.tracks) {
+    EXPECT_EQ(t_out.track.state, track::TrackState::confirmed);
+    if (alice_ids.count(t_out.track.id)) {
+      EXPECT_EQ(t_out.track.tag, "7");
+      EXPECT_EQ(t_out.person, "alice");
+      EXPECT_GT(t_out.track.tag_confidence, 0.5);
+      EXPECT_NEAR(t_out.track.vx, 0.5, 0.2) << "alice walks 0.5 m/s along x";
+    } else {
+      EXPECT_TRUE(t_out.track.tag.empty());
+    }
+  }
 }
 
 TEST_F(RoomFusionTest, AStaleTagReadingIsNotUsed) {

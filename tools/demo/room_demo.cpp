@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "Detections.h"
+#include "Tracks.h"
 #include "pomnet/child_process.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
@@ -254,6 +255,44 @@ class LiveDetections {
   std::uint64_t sets_ = 0, detections_ = 0, tagged_ = 0, cameras_ = 0;
 };
 
+// The live tracks, as the tracks CSV of pomnet eval --kind tracks.
+class LiveTracks {
+ public:
+  LiveTracks(TimeNs t0, TimeNs sim_start, double fps) : t0_(t0), sim_start_(sim_start), fps_(fps) {}
+
+  void on_sample(const pomnet::Tracks& t) {
+    std::lock_guard lock(mutex_);
+    const TimeNs offset = t.set_time_ns() - t0_;
+    const auto frame = static_cast<std::int64_t>(std::llround(static_cast<double>(offset) * fps_ / 1e9));
+    for (const auto& track : t.tracks()) {
+      metrics::TrackPoint row;
+      row.frame = frame;
+      row.time_ns = sim_start_ + offset;
+      row.track = std::to_string(track.id());
+      row.pos = {track.x(), track.y()};
+      row.tag = track.tag();
+      row.state = track.state() == 0   ? metrics::TrackPointState::Tentative
+                  : track.state() == 1 ? metrics::TrackPointState::Confirmed
+                                       : metrics::TrackPointState::Lost;
+      rows_.push_back(row);
+    }
+  }
+
+  bool write(const fs::path& path) {
+    std::lock_guard lock(mutex_);
+    std::ofstream out(path);
+    out << metrics::kTracksHeader << '\n';
+    for (const auto& r : rows_) metrics::write_track_row(out, r);
+    return static_cast<bool>(out);
+  }
+
+ private:
+  TimeNs t0_, sim_start_;
+  double fps_;
+  std::mutex mutex_;
+  std::vector<metrics::TrackPoint> rows_;
+};
+
 std::optional<TimeNs> read_sim_start(const fs::path& frames_csv) {
   std::ifstream in(frames_csv);
   std::string header, first;
@@ -352,6 +391,10 @@ int run_room_demo(int argc, char** argv) {
   dds::Reader<pomnet::Detections> reader(
       participant, {.partitions = {dds::partition_for_room(room->id())}, .qos = {}},
       [&live](const pomnet::Detections& d) { live.on_sample(d); });
+  LiveTracks live_tracks(t0, *sim_start, fps);
+  dds::Reader<pomnet::Tracks> tracks_reader(
+      participant, {.partitions = {dds::partition_for_room(room->id())}, .qos = {}},
+      [&live_tracks](const pomnet::Tracks& t) { live_tracks.on_sample(t); });
 
   ChildProcess server(with_dds({exe.fusion_server, "--room", o.room, "--log-level", "warn"}),
                       (logs / "fusion-server.log").string());
@@ -405,11 +448,14 @@ int run_room_demo(int argc, char** argv) {
   std::printf("  %zu UWB packets sent; %s\n", replay.sent(), live.latency_summary().c_str());
   const fs::path live_csv = o.out / "live-fused.csv";
   if (!live.write(live_csv)) return fail(live_csv.string() + ": cannot write");
+  const fs::path live_tracks_csv = o.out / "live-tracks.csv";
+  if (!live_tracks.write(live_tracks_csv)) return fail(live_tracks_csv.string() + ": cannot write");
   if (live.sets() == 0) return fail("no detections arrived over DDS; see the logs in " + logs.string());
 
   std::printf("[4/4] offline runs on the ideal masks, then the scores\n");
   std::fflush(stdout);
   const fs::path cam_csv = o.out / "offline-camera.csv", fused_csv = o.out / "offline-fused.csv";
+  const fs::path fused_tracks_csv = o.out / "offline-tracks.csv";
   const fs::path edge_cam_csv = o.out / "offline-edge-camera.csv";
   if (!run_step({exe.fusion_server, "--offline", "--room", o.room, "--sim-dir", sim_dir.string(),
                  "--no-uwb", "--estimates", cam_csv.string()},
@@ -419,7 +465,7 @@ int run_room_demo(int argc, char** argv) {
                  edge_cam_csv.string()},
                 logs / "offline-edge-camera.log", std::chrono::seconds(1200), error) ||
       !run_step({exe.fusion_server, "--offline", "--room", o.room, "--sim-dir", sim_dir.string(),
-                 "--estimates", fused_csv.string()},
+                 "--estimates", fused_csv.string(), "--tracks", fused_tracks_csv.string()},
                 logs / "offline-fused.log", std::chrono::seconds(1200), error))
     return fail(error);
   const fs::path cdf = o.out / "error-cdf.svg", table = o.out / "table.csv";
@@ -434,6 +480,14 @@ int run_room_demo(int argc, char** argv) {
   const auto code = eval.wait_for_exit(120s);
   std::printf("\n%s\n", eval.log().c_str());
   if (!code || *code != 0) return fail("pomnet eval failed; see " + (logs / "eval.log").string());
+  ChildProcess track_eval({exe.pomnet, "eval", "--kind", "tracks", "--truth", (sim_dir / "truth.csv").string(),
+                           "--estimates", fused_tracks_csv.string(), "--label", "Tracks offline",
+                           "--estimates", live_tracks_csv.string(), "--label", "Tracks live"},
+                          (logs / "eval-tracks.log").string());
+  const auto track_code = track_eval.wait_for_exit(120s);
+  std::printf("\nTracks (the fusion server's online tracker; offline: fused on the ideal masks, live: the DDS run)\n%s\n",
+              track_eval.log().c_str());
+  if (!track_code || *track_code != 0) return fail("pomnet eval --kind tracks failed; see " + (logs / "eval-tracks.log").string());
   std::printf("Camera POM and Fused: offline on the simulator's ideal masks. Edge POM: camera-only,\n"
               "offline on the masks the edge cameras made by background subtraction of the videos\n"
               "(--write-masks). Fused live: the DDS run above, from those same edge masks.\n"

@@ -58,11 +58,26 @@ std::string mask_name(std::int64_t frame) {
 // One row per detection of each set (frame: the set's frame number when its
 // time is a frame's, else -1), and the totals.
 void write_estimates(const std::vector<SetResult>& results, const std::map<TimeNs, std::int64_t>& frame_of_time,
-                     std::ostream& estimates, OfflineSummary& summary) {
+                     std::ostream& estimates, std::ostream* tracks, OfflineSummary& summary) {
   for (const auto& r : results) {
     ++summary.sets;
     summary.total_iterations += static_cast<std::uint64_t>(r.iterations);
     const auto it = frame_of_time.find(r.set_time_ns);
+    if (tracks) {
+      for (const auto& t : r.tracks) {
+        metrics::TrackPoint row;
+        row.frame = it == frame_of_time.end() ? -1 : it->second;
+        row.time_ns = r.set_time_ns;
+        row.track = std::to_string(t.track.id);
+        row.pos = {t.track.x, t.track.y};
+        row.tag = t.track.tag;
+        row.state = t.track.state == track::TrackState::tentative   ? metrics::TrackPointState::Tentative
+                    : t.track.state == track::TrackState::confirmed ? metrics::TrackPointState::Confirmed
+                                                                    : metrics::TrackPointState::Lost;
+        metrics::write_track_row(*tracks, row);
+        ++summary.track_rows;
+      }
+    }
     for (const auto& d : r.detections) {
       metrics::Detection row;
       row.frame = it == frame_of_time.end() ? -1 : it->second;
@@ -80,7 +95,7 @@ void write_estimates(const std::vector<SetResult>& results, const std::map<TimeN
 }  // namespace
 
 Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input,
-                                   std::ostream& estimates) {
+                                   std::ostream& estimates, std::ostream* tracks) {
   auto frames = read_frame_times(input.frame_times);
   if (!frames) return frames.status();
 
@@ -103,10 +118,11 @@ Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input
   OfflineSummary summary;
   std::map<TimeNs, std::int64_t> frame_of_time;
   auto write = [&](const std::vector<SetResult>& results) {
-    write_estimates(results, frame_of_time, estimates, summary);
+    write_estimates(results, frame_of_time, estimates, tracks, summary);
   };
 
   estimates << metrics::kDetectionsHeader << '\n';
+  if (tracks) *tracks << metrics::kTracksHeader << '\n';
   std::size_t next_uwb = 0;
   for (const auto& f : *frames) {
     for (; next_uwb < uwb.size() && uwb[next_uwb].time_ns <= f.time_ns; ++next_uwb) {
@@ -155,17 +171,19 @@ Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input
   }
   write(fusion.flush());
   if (!estimates) return Status::error("cannot write the estimates");
+  if (tracks && !*tracks) return Status::error("cannot write the tracks");
   return summary;
 }
 
 Result<OfflineSummary> run_offline_recorded(RoomFusion& fusion, const RecordedSource& source,
-                                            std::ostream& estimates) {
+                                            std::ostream& estimates, std::ostream* tracks) {
   OfflineSummary summary;
   std::map<TimeNs, std::int64_t> frame_of_time;  // capture time -> frame number, recent ones
   auto write = [&](const std::vector<SetResult>& results) {
-    write_estimates(results, frame_of_time, estimates, summary);
+    write_estimates(results, frame_of_time, estimates, tracks, summary);
   };
   estimates << metrics::kDetectionsHeader << '\n';
+  if (tracks) *tracks << metrics::kTracksHeader << '\n';
   RecordedInput in;
   std::uint64_t last_frame = UINT64_MAX;
   while (true) {
@@ -193,6 +211,7 @@ Result<OfflineSummary> run_offline_recorded(RoomFusion& fusion, const RecordedSo
   }
   write(fusion.flush());
   if (!estimates) return Status::error("cannot write the estimates");
+  if (tracks && !*tracks) return Status::error("cannot write the tracks");
   return summary;
 }
 

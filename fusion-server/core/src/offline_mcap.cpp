@@ -15,7 +15,7 @@ enum class Kind { kSilhouette, kUwb };
 }  // namespace
 
 Result<OfflineSummary> run_offline_mcap(RoomFusion& fusion, const std::string& room_id, const std::string& path,
-                                        std::ostream& estimates) {
+                                        std::ostream& estimates, std::ostream* tracks) {
   mcap::Reader reader;
   if (auto s = reader.open(path); !s.ok()) return s;
   std::map<std::uint16_t, Kind> wanted;
@@ -59,7 +59,7 @@ Result<OfflineSummary> run_offline_mcap(RoomFusion& fusion, const std::string& r
       return true;
     }
   };
-  auto summary = run_offline_recorded(fusion, source, estimates);
+  auto summary = run_offline_recorded(fusion, source, estimates, tracks);
   if (!summary) return Status::error(path + ": " + summary.error());
   if (undecodable > 0) summary->missing_masks += undecodable;
   return summary;

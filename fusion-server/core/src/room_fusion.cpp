@@ -178,6 +178,8 @@ bool RoomFusion::add_uwb(align::TagReading r) {
     return false;
   }
   if (r.person.empty()) r.person = person_of(room_, r.tag);
+  // (Bounded: a room's tags send a few readings per set.)
+  if (readings_since_set_.size() < 4096) readings_since_set_.push_back({r.tag, r.x, r.y, r.sigma, r.time_ns});
   tags_.add(std::move(r));
   return true;
 }
@@ -276,6 +278,17 @@ SetResult RoomFusion::solve(align::FrameSet<Mask>& set) {
     }
   }
   associate_tags(readings, out);
+  // Tracks: this set's detections and the readings since the previous set.
+  observations_.clear();
+  for (const auto& d : out.detections)
+    observations_.push_back({d.detection.position.x, d.detection.position.y, d.detection.total_probability});
+  for (const auto& t : tracker_.update(set.time_ns, observations_, readings_since_set_))
+    out.tracks.push_back({t, t.tag.empty() ? std::string() : person_of(room_, t.tag)});
+  readings_since_set_.clear();
+  status_.gauge("tracks_confirmed")
+      .set(static_cast<double>(std::count_if(out.tracks.begin(), out.tracks.end(), [](const TrackOut& t) {
+        return t.track.state == track::TrackState::confirmed;
+      })));
   return out;
 }
 

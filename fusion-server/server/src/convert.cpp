@@ -70,4 +70,31 @@ pomnet::Detections to_detections(const std::string& room, const SetResult& resul
   return out;
 }
 
+pomnet::Tracks to_tracks(const std::string& room, const SetResult& result, TimeNs publish_ns) {
+  pomnet::Tracks out;
+  out.room(room);
+  out.schema_version(1);
+  out.set_time_ns(result.set_time_ns);
+  out.set_number(result.set_number);
+  for (const auto& t : result.tracks) {
+    pomnet::Track o;
+    o.id(t.track.id);
+    o.tag(t.track.tag);
+    o.tag_confidence(static_cast<float>(t.track.tag_confidence));
+    o.person(t.person);
+    o.x(t.track.x);
+    o.y(t.track.y);
+    o.vx(t.track.vx);
+    o.vy(t.track.vy);
+    o.state(static_cast<std::uint8_t>(t.track.state == track::TrackState::tentative   ? 0
+                                      : t.track.state == track::TrackState::confirmed ? 1
+                                                                                      : 2));
+    o.age_s(static_cast<float>(t.track.age_s));
+    o.since_seen_s(static_cast<float>(t.track.since_seen_s));
+    out.tracks().push_back(std::move(o));
+  }
+  out.latency_ns(publish_ns - result.latest_capture_ns);
+  return out;
+}
+
 }  // namespace pomnet::fusion

@@ -68,6 +68,9 @@ class FusionServer::Room {
         detections_(participant, {.partitions = {dds::partition_for_room(room.id())},
                                   .qos = dds::with_ownership_strength(dds::default_writer_qos<pomnet::Detections>(),
                                                                       options.ownership_strength)}),
+        tracks_(participant, {.partitions = {dds::partition_for_room(room.id())},
+                              .qos = dds::with_ownership_strength(dds::default_writer_qos<pomnet::Tracks>(),
+                                                                  options.ownership_strength)}),
         reporter_(participant, status_,
                   {.node = options.node_prefix + "/" + room.id(),
                    .kind = "fusion-server",
@@ -178,7 +181,8 @@ class FusionServer::Room {
     const auto detections = to_detections(id(), result, now);
     const bool map_ok = occupancy_.write(map);
     const bool detections_ok = detections_.write(detections);
-    const bool ok = map_ok && detections_ok;
+    const bool tracks_ok = tracks_.write(to_tracks(id(), result, now));
+    const bool ok = map_ok && detections_ok && tracks_ok;
     status_.counter(ok ? "sets_published" : "publish_failed").inc();
     latency_ms_.add(static_cast<double>(detections.latency_ns()) / 1e6);
     status_.gauge("latency_ms_p50").set(latency_ms_.percentile(0.5));
@@ -215,6 +219,7 @@ class FusionServer::Room {
   std::unique_ptr<RoomFusion> fusion_;
   dds::Writer<pomnet::OccupancyMap> occupancy_;
   dds::Writer<pomnet::Detections> detections_;
+  dds::Writer<pomnet::Tracks> tracks_;
   dds::StatusReporter reporter_;
   std::vector<TimeNs> last_arrival_;
   RecentSamples latency_ms_;

@@ -46,12 +46,14 @@ struct OfflineSummary {
   std::uint64_t missing_masks = 0;
   std::uint64_t uwb_readings = 0;
   std::uint64_t total_iterations = 0;
+  std::uint64_t track_rows = 0;
 };
 
-// Writes the detections CSV (metrics::kDetectionsHeader) to `estimates`.
-// Errors name the file and line.
+// Writes the detections CSV (metrics::kDetectionsHeader) to `estimates` and,
+// when `tracks` is given, the tracks CSV (metrics::kTracksHeader: every live
+// track after each set). Errors name the file and line.
 Result<OfflineSummary> run_offline(RoomFusion& fusion, const OfflineInput& input,
-                                   std::ostream& estimates);
+                                   std::ostream& estimates, std::ostream* tracks = nullptr);
 
 // A recorded input in the fusion's domain types (offline_mcap.hpp decodes
 // them from a recording). arrival_ns: when the recorder received it (the
@@ -72,6 +74,6 @@ using RecordedSource = std::function<Result<bool>(RecordedInput&)>;
 // column is the frame number of the silhouettes captured at the set's time
 // (-1 when the set time is a mean of different capture times).
 Result<OfflineSummary> run_offline_recorded(RoomFusion& fusion, const RecordedSource& source,
-                                            std::ostream& estimates);
+                                            std::ostream& estimates, std::ostream* tracks = nullptr);
 
 }  // namespace pomnet::fusion

@@ -13,6 +13,6 @@
 namespace pomnet::fusion {
 
 Result<OfflineSummary> run_offline_mcap(RoomFusion& fusion, const std::string& room_id, const std::string& path,
-                                        std::ostream& estimates);
+                                        std::ostream& estimates, std::ostream* tracks = nullptr);
 
 }  // namespace pomnet::fusion

@@ -8,8 +8,10 @@
 //   add_uwb         keep the reading in the tag window (readings outside the
 //                   grid plus the room's UWB margin are not used, and counted);
 //   poll / flush    for each ready frame set: the UWB term from each tag's
-//                   reading nearest the set time, POM, detections, and the tag
-//                   of a fresh reading within tag_radius of each detection.
+//                   reading nearest the set time, POM, detections, the tag
+//                   of a fresh reading within tag_radius of each detection,
+//                   and the room's tracks (track::Tracker: detections and the
+//                   readings since the previous set; tags bound over time).
 //
 // Time is a parameter (arrival and poll times), so offline runs on files are
 // deterministic. The counters live in a StatusRegistry (no DDS) that the
@@ -34,6 +36,7 @@
 #include "pomnet/pom/uwb_term.hpp"
 #include "pomnet/status.hpp"
 #include "pomnet/tag_window.hpp"
+#include "pomnet/track/tracker.hpp"
 
 namespace pomnet::fusion {
 
@@ -52,6 +55,11 @@ struct TaggedDetection {
   std::string person;  // who wears that tag, from the room description
 };
 
+struct TrackOut {
+  track::Track track;
+  std::string person;  // who wears its tag, from the room description
+};
+
 struct SetResult {
   std::uint64_t set_number = 0;  // per room, from 0
   TimeNs set_time_ns = 0;        // mean capture time of the set's frames
@@ -64,6 +72,7 @@ struct SetResult {
   std::vector<std::string> cameras_missing;
   std::vector<std::string> tags_used;
   std::vector<TaggedDetection> detections;
+  std::vector<TrackOut> tracks;  // every live track after this set
 };
 
 // The solver's geometry for a room: each camera's rectangles, view size and
@@ -136,6 +145,9 @@ class RoomFusion {
   std::vector<pom::View> views_;
   std::vector<double> uwb_term_;
   std::vector<pom::TagReading> uwb_readings_;
+  track::Tracker tracker_;
+  std::vector<track::TagObservation> readings_since_set_;  // for the tracker
+  std::vector<track::Observation> observations_;
 };
 
 }  // namespace pomnet::fusion

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "Detections.h"
+#include "Tracks.h"
 #include "OccupancyMap.h"
 #include "Silhouette.h"
 #include "UwbReading.h"
@@ -18,6 +19,8 @@ align::TagReading from_idl(const pomnet::UwbReading& sample);
 
 pomnet::OccupancyMap to_occupancy_map(const std::string& room, const geometry::Grid& grid,
                                       const SetResult& result);
+// The set's tracks (state 0 tentative, 1 confirmed, 2 lost).
+pomnet::Tracks to_tracks(const std::string& room, const SetResult& result, TimeNs publish_ns);
 pomnet::Detections to_detections(const std::string& room, const SetResult& result,
                                  TimeNs publish_ns);
 
