@@ -1,11 +1,13 @@
 // bench_edge_camera: per-frame time of the whole edge-camera pipeline
-// (undistort, background subtraction, clean-up, resize, RLE encode; capture
-// and decoding excluded: frames are decoded into memory first) and the
-// silhouette bytes per frame, for each processing size and subtractor.
+// (undistort, background subtraction or people detector, clean-up, resize,
+// RLE encode; capture and decoding excluded: frames are decoded into memory
+// first) and the silhouette bytes per frame, for each processing size,
+// subtractor and front end; then the same on OpenCV's vtest.avi (768x576 real
+// footage, opencv-doc) when it is installed.
 // Run pinned to one core: `taskset -c 1 bench_edge_camera ...`.
 //
 //   bench_edge_camera [--video FILE] [--masks DIR] [--room FILE] [--camera ID]
-//                     [--frames N] [--warmup N]
+//                     [--frames N] [--warmup N] [--detector-frames N] [--no-vtest]
 //
 // --video: 640x480 colour video (the simulator's video/<camera>.avi); default
 // a synthetic one (textured background, noise, two moving blobs).
@@ -13,6 +15,10 @@
 // the mean IoU of each configuration, i.e. what a smaller processing size
 // costs in quality.
 // --room/--camera: the calibration (default: deploy/rooms/paper-room.textproto, cam0).
+// --detector-frames: frames timed for the HOG front ends (slow; default 40).
+// "bgsub old" is the background subtraction as it was before selective
+// update, gain compensation, the soft-shadow, ghost and lighting tests
+// (history 500): the cost of those.
 
 #include <sched.h>
 
@@ -26,6 +32,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+
+#include <Eigen/Core>
 
 #include "pomnet/config/room.hpp"
 #include "pomnet/edge_camera/pipeline.hpp"
@@ -69,8 +77,22 @@ struct Row {
   double iou_mean;  // < 0: no masks
 };
 
+// The background subtraction as before this front end's robustness work.
+PipelineOptions old_bgsub() {
+  PipelineOptions o;
+  o.history = 500;
+  o.still_seconds = 0;
+  o.gain_compensation = false;
+  o.shadow_ratio_min = 0.5;
+  o.shadow_ratio_max = 0;
+  o.lighting_share = 0;
+  o.lighting_gain = 0;
+  return o;
+}
+
 Row run(const std::string& name, const geometry::CameraModel& camera, PipelineOptions options,
-        const std::vector<cv::Mat>& frames, const std::vector<cv::Mat>& truth, int warmup) {
+        const std::vector<cv::Mat>& frames, const std::vector<cv::Mat>& truth, int warmup,
+        std::size_t max_timed = 0) {
   options.warmup_frames = warmup;
   auto p = Pipeline::create(camera, options);
   if (!p) {
@@ -82,9 +104,14 @@ Row run(const std::string& name, const geometry::CameraModel& camera, PipelineOp
   double iou_sum = 0;
   int iou_n = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (max_timed > 0 && ms.size() >= max_timed) break;
     const auto t0 = std::chrono::steady_clock::now();
     PipelineResult r = p->process(frames[i]);
     const auto t1 = std::chrono::steady_clock::now();
+    if (r.error != FrameError::kNone) {
+      std::fprintf(stderr, "%s: frame %zu: %s\n", name.c_str(), i, r.detail.c_str());
+      std::exit(1);
+    }
     if (!r.warm) continue;
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     bytes.push_back(static_cast<double>(r.rle.size()));
@@ -109,12 +136,63 @@ Row run(const std::string& name, const geometry::CameraModel& camera, PipelineOp
   return row;
 }
 
+void print_rows(const std::vector<Row>& rows, double target) {
+  std::printf("  %-16s %8s %8s %8s %9s %7s %10s %10s %8s\n", "config", "mean ms", "p50 ms", "p99 ms", "frames/s",
+              "target", "bytes avg", "bytes max", "IoU");
+  for (const Row& r : rows) {
+    char iou_text[16] = "-";
+    if (r.iou_mean >= 0) std::snprintf(iou_text, sizeof iou_text, "%.3f", r.iou_mean);
+    std::printf("  %-16s %8.3f %8.3f %8.3f %9.1f %7s %10.0f %10.0f %8s\n", r.name.c_str(), r.mean_ms, r.p50_ms,
+                r.p99_ms, r.fps, target <= 0 ? "-" : r.fps >= target ? "ok" : "MISSED", r.bytes_mean, r.bytes_max,
+                iou_text);
+  }
+}
+
+PipelineOptions front_end(FrontEnd f) {
+  PipelineOptions o;
+  o.front_end = f;
+  return o;
+}
+
+// vtest.avi (768x576 walkers, no calibration: an ideal camera, view at half size).
+void bench_vtest(int warmup, std::size_t detector_frames) {
+  const char* const path = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
+  if (!std::filesystem::exists(path)) {
+    std::printf("\nvtest.avi: %s absent (apt-get install opencv-doc), skipped\n", path);
+    return;
+  }
+  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+  std::vector<cv::Mat> frames;
+  cv::Mat f;
+  while (cap.isOpened() && frames.size() < 400 && cap.read(f)) frames.push_back(f.clone());
+  if (frames.empty()) {
+    std::printf("\nvtest.avi: cannot read %s, skipped\n", path);
+    return;
+  }
+  Eigen::Matrix3d K;
+  K << 700, 0, 383.5, 0, 700, 287.5, 0, 0, 1;
+  auto camera = geometry::CameraModel::from_matrices(K, {}, geometry::Pose{}, 768, 576, 384, 288, "vtest");
+  if (!camera) {
+    std::fprintf(stderr, "%s\n", camera.error().c_str());
+    std::exit(1);
+  }
+  std::vector<Row> rows;
+  rows.push_back(run("bgsub old", *camera, old_bgsub(), frames, {}, warmup));
+  rows.push_back(run("bgsub", *camera, {}, frames, {}, warmup));
+  rows.push_back(run("hog", *camera, front_end(FrontEnd::kHog), frames, {}, 0, detector_frames));
+  rows.push_back(run("hog+bgsub", *camera, front_end(FrontEnd::kHogBgsub), frames, {}, warmup, detector_frames));
+  std::printf("\nvtest.avi, %zu frames 768x576, view 384x288 (processing at view size; HOG on the full image):\n",
+              frames.size());
+  print_rows(rows, 0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string video, masks, room_file = std::string(POMNET_SOURCE_DIR) + "/deploy/rooms/paper-room.textproto";
   std::string camera_id = "cam0";
-  int max_frames = 400, warmup = 25;
+  int max_frames = 400, warmup = 25, detector_frames = 40;
+  bool vtest = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
@@ -124,9 +202,11 @@ int main(int argc, char** argv) {
     else if (a == "--camera" && has) camera_id = argv[++i];
     else if (a == "--frames" && has) max_frames = std::stoi(argv[++i]);
     else if (a == "--warmup" && has) warmup = std::stoi(argv[++i]);
+    else if (a == "--detector-frames" && has) detector_frames = std::stoi(argv[++i]);
+    else if (a == "--no-vtest") vtest = false;
     else {
       std::fprintf(stderr, "usage: bench_edge_camera [--video FILE] [--masks DIR] [--room FILE] [--camera ID] "
-                           "[--frames N] [--warmup N]\n");
+                           "[--frames N] [--warmup N] [--detector-frames N] [--no-vtest]\n");
       return 2;
     }
   }
@@ -197,6 +277,10 @@ int main(int argc, char** argv) {
     Subtractor s;
     ProcessingSize size;
   };
+  {
+    PipelineOptions o = old_bgsub();
+    rows.push_back(run("bgsub old view", room_camera, o, frames, truth, warmup));
+  }
   for (const Config& c : {Config{"mog2 view", Subtractor::kMog2, ProcessingSize::kView},
                           Config{"mog2 half", Subtractor::kMog2, ProcessingSize::kHalf},
                           Config{"mog2 full", Subtractor::kMog2, ProcessingSize::kFull},
@@ -207,16 +291,27 @@ int main(int argc, char** argv) {
     o.processing_size = c.size;
     rows.push_back(run(c.name, room_camera, o, frames, truth, warmup));
   }
-  std::printf("\nwhole pipeline, view %dx%d (target >= 200 frames/s on one core):\n", room_camera.view_width(),
-              room_camera.view_height());
-  std::printf("  %-10s %8s %8s %8s %9s %7s %10s %10s %8s\n", "config", "mean ms", "p50 ms", "p99 ms", "frames/s",
-              "target", "bytes avg", "bytes max", "IoU");
-  for (const Row& r : rows) {
-    char iou_text[16] = "-";
-    if (r.iou_mean >= 0) std::snprintf(iou_text, sizeof iou_text, "%.3f", r.iou_mean);
-    std::printf("  %-10s %8.3f %8.3f %8.3f %9.0f %7s %10.0f %10.0f %8s\n", r.name.c_str(), r.mean_ms, r.p50_ms,
-                r.p99_ms, r.fps, r.fps >= 200 ? "ok" : "MISSED", r.bytes_mean, r.bytes_max, iou_text);
+  std::printf("\nwhole pipeline, bgsub front end (mog2/knn: the new background model), view %dx%d "
+              "(target >= 200 frames/s on one core):\n",
+              room_camera.view_width(), room_camera.view_height());
+  print_rows(rows, 200);
+
+  std::vector<Row> detectors;
+  const auto n_det = static_cast<std::size_t>(std::max(1, detector_frames));
+  detectors.push_back(run("hog", room_camera, front_end(FrontEnd::kHog), frames, truth, 0, n_det));
+  detectors.push_back(run("hog+bgsub", room_camera, front_end(FrontEnd::kHogBgsub), frames, truth, warmup, n_det));
+  {
+    PipelineOptions o = front_end(FrontEnd::kHog);
+    o.detect_scale = 0.5;
+    detectors.push_back(run("hog at half", room_camera, o, frames, truth, 0, n_det));
+    o = front_end(FrontEnd::kHogBgsub);
+    o.detect_every = 5;
+    detectors.push_back(run("hog+bgsub /5", room_camera, o, frames, truth, warmup, n_det * 5));
   }
+  std::printf("\npeople-detector front ends, %zu timed frames each (HOG on the undistorted %dx%d image; "
+              "\"at half\": --detect-scale 0.5; \"/5\": --detect-every 5):\n",
+              n_det, room_camera.image_width(), room_camera.image_height());
+  print_rows(detectors, 0);
 
   std::printf("\nsilhouette bytes per frame by view size (mog2, processing at view size except 640x480 at full):\n");
   struct ViewCase {
@@ -234,5 +329,6 @@ int main(int argc, char** argv) {
     std::printf("  %3dx%-3d  mean %6.0f  max %6.0f bytes  (%.0f frames/s)  %s\n", v.w, v.h, r.bytes_mean,
                 r.bytes_max, r.fps, verdict);
   }
+  if (vtest) bench_vtest(warmup, n_det);
   return 0;
 }

@@ -79,9 +79,10 @@ int run_app(const AppOptions& options) {
   const std::string room_id = room->id();
   const std::string node = options.node_name.empty() ? "edge-camera/" + room_id + "/" + options.camera_id
                                                      : options.node_name;
-  spdlog::info("{}: {} -> room {} camera {}, image {}x{}, view {}x{}, {} at {} size, {:.3g} fps", node,
-               source->describe(), room_id, options.camera_id, camera->image_width(), camera->image_height(),
-               camera->view_width(), camera->view_height(), to_string(options.pipeline.subtractor),
+  spdlog::info("{}: {} -> room {} camera {}, image {}x{}, view {}x{}, front end {}, {} at {} size, {:.3g} fps",
+               node, source->describe(), room_id, options.camera_id, camera->image_width(), camera->image_height(),
+               camera->view_width(), camera->view_height(), to_string(options.pipeline.front_end),
+               to_string(options.pipeline.subtractor),
                to_string(options.pipeline.processing_size), source->fps());
 
   dds::ShutdownSignal& signal = dds::ShutdownSignal::install();
@@ -171,9 +172,10 @@ int run_app(const AppOptions& options) {
   }
   const StatsSnapshot last = stats.snapshot(source->live());
   bridge.update(last);
-  spdlog::info("{}: frames in {}, published {}, warm-up {}, dropped {}, processing p50 {:.2f} ms p99 {:.2f} ms",
-               node, last.frames_in, last.published, last.warmup, last.dropped_total(), last.processing_ms_p50,
-               last.processing_ms_p99);
+  spdlog::info("{}: frames in {}, published {}, warm-up {}, dropped {}, lighting changes {}, processing p50 {:.2f} "
+               "ms p99 {:.2f} ms",
+               node, last.frames_in, last.published, last.warmup, last.dropped_total(), last.lighting_changes,
+               last.processing_ms_p50, last.processing_ms_p99);
   if (dds_sink) dds_sink->close();
   if (reporter) reporter->stop();  // the last heartbeat, state "stopped", acknowledged
   reporter.reset();

@@ -79,8 +79,10 @@ void RegistryBridge::update(const StatsSnapshot& s) {
   set_counter("bytes_published", s.bytes_published);
   set_counter("source_lost", s.source_lost);
   set_counter("reconnects", s.reconnects);
+  set_counter("lighting_changes", s.lighting_changes);
   // Every drop reason has its counter from the start, so a monitor sees 0s.
-  for (std::string_view reason : {kDropCorrupt, kDropWrongSize, kDropPublishFailed}) {
+  for (std::string_view reason :
+       {kDropCorrupt, kDropWrongSize, kDropPublishFailed, kDropLightingChange, kDropDetectorFailed}) {
     registry_.counter("dropped_" + std::string(reason));
   }
   for (const auto& [reason, count] : s.dropped) set_counter("dropped_" + reason, count);

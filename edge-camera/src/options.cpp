@@ -11,8 +11,9 @@ namespace pomnet::edge_camera {
 const char* const kHelpText = R"(usage: pomnet-edge-camera --room FILE --camera ID --source SRC [options]
 
 Reads one camera's frames, undistorts them with the room's calibration,
-subtracts the background, cleans the mask up, scales it to the camera's POM
-view size, run-length codes it and publishes a Silhouette (topic
+subtracts the background (and/or detects people: --front-end), cleans the
+mask up, scales it to the camera's POM view size, run-length codes it and
+publishes a Silhouette (topic
 pomnet/silhouettes, keyed by room and camera, partition pomnet.room.<room>)
 per frame, and a NodeStatus (topic pomnet/status) every second.
 
@@ -48,8 +49,18 @@ Source:
                          seconds (default 8; the wait starts at 0.5 s and doubles)
 
 Pipeline:
+  --front-end F          where the silhouettes come from (default bgsub):
+                           bgsub      background subtraction (the options below)
+                           hog        OpenCV's HOG people detector: filled boxes
+                           dnn        a YOLO-style ONNX person detector: filled boxes
+                           hog+bgsub  background subtraction AND the HOG boxes
+                           dnn+bgsub  background subtraction AND the DNN boxes
+                         (+bgsub: the subtraction's silhouettes inside detected
+                         people, so that moved furniture and relearning residue
+                         away from people are cut)
   --subtractor NAME      mog2 (default) or knn
-  --history N            background model history, frames (default 500)
+  --history N            background model history, frames: the learning rate is
+                         1/N (default 100)
   --threshold X          MOG2 varThreshold (default 16) or KNN dist2Threshold
                          (default 400)
   --learning-rate X      0..1, or negative for automatic (default -1): OpenCV's
@@ -62,6 +73,55 @@ Pipeline:
   --close N              closing kernel size, processing pixels (default 5, 0 = off)
   --min-blob-area N      erase blobs smaller than N view pixels (default 0 = off)
   --no-undistort         frames are already undistorted
+  --shadow-ratio LO,HI   shadows are never foreground: a pixel darker than the
+                         background by a ratio in [LO, HI] with nearly its
+                         chromaticity is shadow (default 0.5,0.95); LO is also
+                         MOG2/KNN's own shadow threshold; HI 0: only their test;
+                         LO 0: no shadow detection at all
+  --shadow-chroma D      largest chromaticity ((b,g,r)/(b+g+r)) difference of a
+                         shadow from the background (default 0.03, plus an
+                         allowance for sensor noise on dark pixels)
+  --no-gain-compensation do not divide each frame by its brightness ratio to the
+                         background (which absorbs lighting drift and auto-exposure)
+  --still-seconds S      the model does not learn the foreground, so that people
+                         who stand still stay in the silhouette; a pixel that has
+                         been foreground for S seconds without a break is learned
+                         (a moved chair becomes background) (default 60;
+                         0 = learn everything at the learning rate; MOG2 only,
+                         KNN always learns everything)
+  --lighting-share X     a frame whose foreground covers more than X of the view
+                         is a lighting change (default 0.4; 0 = off)
+  --lighting-gain X      a frame more than 1+X times brighter or darker than the
+                         background is a lighting change (default 0.25; 0 = off)
+  --relearn-seconds S    after a lighting change the background is relearnt from
+                         that frame for S seconds (default 1); that frame and
+                         these are not published (the fusion treats the camera
+                         as missing) and are counted in NodeStatus as
+                         lighting_changes (events) and dropped_lighting_change
+
+Detectors (front ends hog, dnn, hog+bgsub, dnn+bgsub):
+  --detect-scale F       the detector sees the undistorted frame at F times the
+                         image size (default 1; HOG finds people from about 100 px
+                         tall: 2 for small people, at 4x the cost)
+  --detect-every N       run the detector every N frames, boxes kept between
+                         (default 1)
+  --box-margin F         each box grows by F of its size on every side (default 0.1)
+  --hog-threshold X      minimum HOG SVM score of a box (default 0.3)
+  --dnn-model FILE       ONNX person detector (required by dnn front ends), run by
+                         OpenCV's dnn module on the CPU; the frame is letterboxed
+                         (grey 114) into the input as RGB / 255
+  --dnn-size WxH         network input size (default 640x640; N means NxN)
+  --dnn-layout L         the network's output tensor:
+                           yolov5  [1, N, 4+1+C] or [N, 4+1+C]: cx, cy, w, h,
+                                   objectness, C class scores (YOLOv5/v7 exports;
+                                   score = objectness x class score)
+                           yolov8  [1, 4+C, N], e.g. [1, 84, 8400]: cx, cy, w, h,
+                                   C class scores (YOLOv8/v11 exports)
+                           auto    (default) yolov8 when dims[1] < dims[2], else yolov5
+                         boxes in input pixels, or all in 0..1
+  --dnn-threshold X      minimum person score (default 0.4)
+  --dnn-nms X            non-maximum suppression IoU (default 0.45)
+  --dnn-class N          class index of "person" (default 0, as in COCO)
 
 Debugging:
   --once N               process N frames, then exit 0
@@ -232,6 +292,100 @@ Result<AppOptions> parse_args(int argc, const char* const* argv) {
       o.pipeline.min_blob_area = static_cast<int>(*n);
     } else if (arg == "--no-undistort") {
       o.pipeline.undistort = false;
+    } else if (arg == "--front-end") {
+      POMNET_VALUE(v);
+      auto f = parse_front_end(v);
+      if (!f) return f.status();
+      o.pipeline.front_end = *f;
+    } else if (arg == "--shadow-ratio") {
+      POMNET_VALUE(v);
+      const auto comma = v.find(',');
+      auto lo = comma == std::string_view::npos ? to_number(arg, v) : to_number(arg, v.substr(0, comma));
+      auto hi = comma == std::string_view::npos ? to_number(arg, v) : to_number(arg, v.substr(comma + 1));
+      if (comma == std::string_view::npos || !lo || !hi || *lo < 0 || *lo >= 1 ||
+          (*hi != 0 && (*hi <= *lo || *hi > 1))) {
+        return bad_value(arg, v, "LO,HI with 0 <= LO < HI <= 1, or HI = 0");
+      }
+      o.pipeline.shadow_ratio_min = *lo;
+      o.pipeline.shadow_ratio_max = *hi;
+    } else if (arg == "--shadow-chroma") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0 || *f > 1) return bad_value(arg, v, "0..1");
+      o.pipeline.shadow_chroma = *f;
+    } else if (arg == "--no-gain-compensation") {
+      o.pipeline.gain_compensation = false;
+    } else if (arg == "--still-seconds") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0 || *f > 1e6) return bad_value(arg, v, "seconds, 0..1e6 (0 = off)");
+      o.pipeline.still_seconds = *f;
+    } else if (arg == "--lighting-share") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0 || *f > 1) return bad_value(arg, v, "a share 0..1 (0 = off)");
+      o.pipeline.lighting_share = *f;
+    } else if (arg == "--lighting-gain") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0 || *f > 100) return bad_value(arg, v, "0..100 (0 = off)");
+      o.pipeline.lighting_gain = *f;
+    } else if (arg == "--relearn-seconds") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0 || *f > 3600) return bad_value(arg, v, "seconds, 0..3600");
+      o.pipeline.relearn_seconds = *f;
+    } else if (arg == "--detect-scale") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0.1 || *f > 4) return bad_value(arg, v, "a factor 0.1..4");
+      o.pipeline.detect_scale = *f;
+    } else if (arg == "--detect-every") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 1, 1000);
+      if (!n) return n.status();
+      o.pipeline.detect_every = static_cast<int>(*n);
+    } else if (arg == "--box-margin") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f < 0 || *f > 1) return bad_value(arg, v, "a share 0..1");
+      o.pipeline.box_margin = *f;
+    } else if (arg == "--hog-threshold") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f) return f.status();
+      o.pipeline.hog_threshold = *f;
+    } else if (arg == "--dnn-model") {
+      POMNET_VALUE(v);
+      o.pipeline.dnn_model = v;
+    } else if (arg == "--dnn-size") {
+      POMNET_VALUE(v);
+      const auto x = v.find('x');
+      auto w = to_integer(arg, x == std::string_view::npos ? v : v.substr(0, x), 32, 4096);
+      auto h = to_integer(arg, x == std::string_view::npos ? v : v.substr(x + 1), 32, 4096);
+      if (!w || !h) return bad_value(arg, v, "WxH or N, each 32..4096");
+      o.pipeline.dnn_width = static_cast<int>(*w);
+      o.pipeline.dnn_height = static_cast<int>(*h);
+    } else if (arg == "--dnn-layout") {
+      POMNET_VALUE(v);
+      auto l = parse_dnn_layout(v);
+      if (!l) return l.status();
+      o.pipeline.dnn_layout = *l;
+    } else if (arg == "--dnn-threshold") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f <= 0 || *f > 1) return bad_value(arg, v, "a score in (0, 1]");
+      o.pipeline.dnn_threshold = *f;
+    } else if (arg == "--dnn-nms") {
+      POMNET_VALUE(v);
+      auto f = to_number(arg, v);
+      if (!f || *f <= 0 || *f > 1) return bad_value(arg, v, "an IoU in (0, 1]");
+      o.pipeline.dnn_nms = *f;
+    } else if (arg == "--dnn-class") {
+      POMNET_VALUE(v);
+      auto n = to_integer(arg, v, 0, 100000);
+      if (!n) return n.status();
+      o.pipeline.dnn_class = static_cast<int>(*n);
     } else if (arg == "--once") {
       POMNET_VALUE(v);
       auto n = to_integer(arg, v, 1, INT64_MAX);
@@ -261,6 +415,11 @@ Result<AppOptions> parse_args(int argc, const char* const* argv) {
   auto spec = parse_source(o.source);
   if (!spec) return spec.status();
   o.source_spec = *spec;
+  if ((o.pipeline.front_end == FrontEnd::kDnn || o.pipeline.front_end == FrontEnd::kDnnBgsub) &&
+      o.pipeline.dnn_model.empty()) {
+    return Status::error("--front-end " + std::string(to_string(o.pipeline.front_end)) +
+                         ": needs --dnn-model FILE.onnx (see --help)");
+  }
   if (o.no_publish && o.write_masks.empty() && o.write_overlay.empty() && o.once == 0) {
     return Status::error("--no-publish: give --write-masks, --write-overlay or --once, or nothing would come out");
   }

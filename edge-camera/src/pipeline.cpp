@@ -4,7 +4,6 @@
 #include <cmath>
 #include <string>
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "pomnet/rle.hpp"
@@ -20,51 +19,18 @@ std::string size_text(cv::Size s) { return std::to_string(s.width) + "x" + std::
 
 }  // namespace
 
-std::string_view to_string(Subtractor s) { return s == Subtractor::kMog2 ? "mog2" : "knn"; }
-
-std::string_view to_string(ProcessingSize s) {
-  switch (s) {
-    case ProcessingSize::kFull: return "full";
-    case ProcessingSize::kHalf: return "half";
-    case ProcessingSize::kView: return "view";
-  }
-  return "view";
-}
-
 std::string_view to_string(FrameError e) {
   switch (e) {
     case FrameError::kNone: return "none";
     case FrameError::kCorrupt: return "corrupt_frame";
     case FrameError::kWrongSize: return "wrong_size";
+    case FrameError::kDetector: return "detector_failed";
   }
   return "none";
 }
 
-Result<Subtractor> parse_subtractor(std::string_view name) {
-  if (name == "mog2") return Subtractor::kMog2;
-  if (name == "knn") return Subtractor::kKnn;
-  return Status::error("--subtractor: \"" + std::string(name) + "\" is not mog2 or knn");
-}
-
-Result<ProcessingSize> parse_processing_size(std::string_view name) {
-  if (name == "full") return ProcessingSize::kFull;
-  if (name == "half") return ProcessingSize::kHalf;
-  if (name == "view") return ProcessingSize::kView;
-  return Status::error("--process-size: \"" + std::string(name) + "\" is not full, half or view");
-}
-
-Status validate(const PipelineOptions& o) {
-  if (o.history < 1) return Status::error("--history: must be >= 1, got " + std::to_string(o.history));
-  if (o.learning_rate > 1) return Status::error("--learning-rate: must be <= 1 (negative = automatic)");
-  if (o.warmup_frames < 0) return Status::error("--warmup: must be >= 0");
-  if (o.open_size < 0 || o.open_size > 31) return Status::error("--open: kernel size must be 0..31");
-  if (o.close_size < 0 || o.close_size > 31) return Status::error("--close: kernel size must be 0..31");
-  if (o.min_blob_area < 0) return Status::error("--min-blob-area: must be >= 0");
-  if (!std::isfinite(o.threshold)) return Status::error("--threshold: must be a number");
-  return Status::ok_status();
-}
-
-Result<Pipeline> Pipeline::create(const geometry::CameraModel& camera, const PipelineOptions& options) {
+Result<Pipeline> Pipeline::create(const geometry::CameraModel& camera, const PipelineOptions& options,
+                                  std::unique_ptr<PeopleDetector> detector) {
   if (Status s = validate(options); !s) return s;
   Pipeline p;
   p.options_ = options;
@@ -84,18 +50,71 @@ Result<Pipeline> Pipeline::create(const geometry::CameraModel& camera, const Pip
   // Below full size the frame is shrunk first and undistorted at processing
   // size: 4x fewer pixels to remap at half size.
   p.mapper_ = geometry::ViewMapper(camera, processing, options.undistort);
-  const double threshold = options.threshold;
-  if (options.subtractor == Subtractor::kMog2) {
-    p.subtractor_ = cv::createBackgroundSubtractorMOG2(options.history, threshold > 0 ? threshold : 16.0, true);
-  } else {
-    p.subtractor_ = cv::createBackgroundSubtractorKNN(options.history, threshold > 0 ? threshold : 400.0, true);
+  if (uses_background(options.front_end)) p.background_ = BackgroundModel(processing, options);
+  if (uses_detector(options.front_end)) {
+    if (detector) {
+      p.detector_ = std::move(detector);
+    } else {
+      auto made = make_detector(options);
+      if (!made) return made.status();
+      p.detector_ = std::move(made).value();
+    }
+    const cv::Size detect(std::max(1, static_cast<int>(std::lround(p.image_size_.width * options.detect_scale))),
+                          std::max(1, static_cast<int>(std::lround(p.image_size_.height * options.detect_scale))));
+    p.detect_on_processing_ = detect == processing;
+    if (!p.detect_on_processing_) p.detect_mapper_ = geometry::ViewMapper(camera, detect, options.undistort);
+    p.boxes_mask_ = cv::Mat::zeros(p.view_size_, CV_8UC1);
   }
   p.open_kernel_ = kernel(options.open_size);
   p.close_kernel_ = kernel(options.close_size);
   return p;
 }
 
+void Pipeline::clean_up() {
+  if (!open_kernel_.empty()) cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, open_kernel_);
+  if (!close_kernel_.empty()) cv::morphologyEx(mask_, mask_, cv::MORPH_CLOSE, close_kernel_);
+  if (options_.min_blob_area <= 0) return;
+  const double scale = static_cast<double>(processing_size().area()) / view_size_.area();
+  const int min_area = static_cast<int>(std::lround(options_.min_blob_area * scale));
+  const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);
+  bool any_small = false;
+  for (int i = 1; i < n; ++i) {
+    keep[static_cast<std::size_t>(i)] = stats_.at<int>(i, cv::CC_STAT_AREA) >= min_area ? 255 : 0;
+    any_small = any_small || keep[static_cast<std::size_t>(i)] == 0;
+  }
+  if (!any_small) return;
+  for (int y = 0; y < mask_.rows; ++y) {
+    const int* label = labels_.ptr<int>(y);
+    std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask_.cols; ++x) m[x] = keep[static_cast<std::size_t>(label[x])];
+  }
+}
+
+Status Pipeline::detect(const cv::Mat& bgr) {
+  const cv::Mat* image = &small_;
+  if (!detect_on_processing_) {
+    detect_mapper_.to_processing(bgr, detect_scratch_, detect_image_);
+    image = &detect_image_;
+  }
+  auto boxes = detector_->detect(*image);
+  if (!boxes) return boxes.status();
+  draw_boxes(*boxes, image->size(), options_.box_margin, boxes_mask_);
+  const float sx = static_cast<float>(view_size_.width) / static_cast<float>(image->cols);
+  const float sy = static_cast<float>(view_size_.height) / static_cast<float>(image->rows);
+  view_boxes_.clear();
+  for (const PersonBox& b : *boxes) {
+    view_boxes_.push_back({cv::Rect2f(b.box.x * sx, b.box.y * sy, b.box.width * sx, b.box.height * sy), b.score});
+  }
+  return Status::ok_status();
+}
+
 PipelineResult Pipeline::process(const cv::Mat& frame) {
+  const double t_s = static_cast<double>(processed_) / options_.fps;
+  return process(frame, static_cast<TimeNs>(std::llround(t_s * 1e9)));
+}
+
+PipelineResult Pipeline::process(const cv::Mat& frame, TimeNs capture_time_ns) {
   PipelineResult result;
   if (frame.empty() || frame.depth() != CV_8U ||
       (frame.channels() != 1 && frame.channels() != 3 && frame.channels() != 4)) {
@@ -117,42 +136,37 @@ PipelineResult Pipeline::process(const cv::Mat& frame) {
     bgr = &bgr_;
   }
   mapper_.to_processing(*bgr, undistorted_, small_);
-  // Automatic rate: OpenCV's fast schedule while warming up, then 1/history,
-  // so that a person who stays still fades into the background only after
-  // about 0.1 * history frames (MOG2's background ratio 0.9).
-  double rate = options_.learning_rate;
-  if (rate < 0 && processed_ >= static_cast<std::uint64_t>(options_.warmup_frames)) {
-    rate = 1.0 / options_.history;
-  }
-  subtractor_->apply(small_, foreground_, rate);
-  ++processed_;
-  if (processed_ <= static_cast<std::uint64_t>(options_.warmup_frames)) {
-    result.warm = false;
-    return result;
-  }
-  // Shadows are 127, foreground 255: keep only the latter.
-  cv::threshold(foreground_, mask_, 200, 255, cv::THRESH_BINARY);
-  if (!open_kernel_.empty()) cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, open_kernel_);
-  if (!close_kernel_.empty()) cv::morphologyEx(mask_, mask_, cv::MORPH_CLOSE, close_kernel_);
-  if (options_.min_blob_area > 0) {
-    const double scale = static_cast<double>(processing_size().area()) / view_size_.area();
-    const int min_area = static_cast<int>(std::lround(options_.min_blob_area * scale));
-    const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
-    std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);
-    bool any_small = false;
-    for (int i = 1; i < n; ++i) {
-      keep[static_cast<std::size_t>(i)] = stats_.at<int>(i, cv::CC_STAT_AREA) >= min_area ? 255 : 0;
-      any_small = any_small || keep[static_cast<std::size_t>(i)] == 0;
+  const double t_s = ns_to_seconds(capture_time_ns);
+  const std::uint64_t index = processed_++;
+  const bool subtract = uses_background(options_.front_end);
+  if (subtract) {
+    const Classification c = background_.classify(small_, t_s, mask_);
+    result.gain = c.gain;
+    result.lighting_change = c.lighting_change;
+    if (c.phase != BackgroundPhase::kRunning) {
+      result.warm = false;
+      result.relearning = c.phase == BackgroundPhase::kRelearn;
+      return result;
     }
-    if (any_small) {
-      for (int y = 0; y < mask_.rows; ++y) {
-        const int* label = labels_.ptr<int>(y);
-        std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
-        for (int x = 0; x < mask_.cols; ++x) m[x] = keep[static_cast<std::size_t>(label[x])];
+    clean_up();
+    background_.update(mask_, t_s);
+    mapper_.processing_to_view(mask_, view_);
+  }
+  if (detector_) {
+    if (index % static_cast<std::uint64_t>(options_.detect_every) == 0) {
+      if (Status s = detect(*bgr); !s) {
+        result.error = FrameError::kDetector;
+        result.detail = s.message;
+        return result;
       }
     }
+    result.people_boxes = view_boxes_.size();
+    if (subtract) {
+      cv::bitwise_and(view_, boxes_mask_, view_);
+    } else {
+      view_ = boxes_mask_;
+    }
   }
-  mapper_.processing_to_view(mask_, view_);
   result.warm = true;
   result.view_mask = view_;
   result.foreground_pixels = cv::countNonZero(view_);

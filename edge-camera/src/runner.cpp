@@ -47,10 +47,18 @@ bool Runner::reconnect(const std::atomic<bool>& stop) {
 
 void Runner::handle(const Frame& frame) {
   const auto start = std::chrono::steady_clock::now();
-  PipelineResult result = pipeline_.process(frame.image);
+  PipelineResult result = pipeline_.process(frame.image, frame.capture_time_ns);
   if (result.error != FrameError::kNone) {
     stats_.dropped(to_string(result.error));
     stats_.error("frame " + std::to_string(frame.index) + ": " + result.detail);
+    return;
+  }
+  // A lighting change is counted once; its frame and the relearning after it
+  // are not published (dropped "lighting_change"): the fusion sees this
+  // camera as missing for them rather than a room-sized blob.
+  if (result.lighting_change) stats_.lighting_change();
+  if (result.relearning) {
+    stats_.dropped(kDropLightingChange);
     return;
   }
   if (!result.warm) {

@@ -85,6 +85,11 @@ void RunStats::reconnected() {
   ++totals_.reconnects;
 }
 
+void RunStats::lighting_change() {
+  std::lock_guard lock(mutex_);
+  ++totals_.lighting_changes;
+}
+
 void RunStats::error(std::string message) {
   std::lock_guard lock(mutex_);
   totals_.errors.push_back(std::move(message));

@@ -40,6 +40,44 @@ TEST(Options, FullCommandLine) {
   EXPECT_EQ(o->fps, 12.5);
 }
 
+TEST(Options, FrontEndsAndBackgroundOptions) {
+  auto o = parse({"--room", "r", "--camera", "c", "--source", "x.avi", "--front-end", "dnn+bgsub", "--dnn-model",
+                  "m.onnx", "--dnn-size", "416x320", "--dnn-layout", "yolov8", "--dnn-threshold", "0.5",
+                  "--dnn-nms", "0.6", "--dnn-class", "2", "--detect-scale", "2", "--detect-every", "3",
+                  "--box-margin", "0.2", "--hog-threshold", "0.7", "--shadow-ratio", "0.45,0.9",
+                  "--shadow-chroma", "0.05", "--no-gain-compensation", "--still-seconds", "30",
+                  "--lighting-share", "0.5", "--lighting-gain", "0.3", "--relearn-seconds", "2"});
+  ASSERT_TRUE(o.ok()) << o.error();
+  const PipelineOptions& p = o->pipeline;
+  EXPECT_EQ(p.front_end, FrontEnd::kDnnBgsub);
+  EXPECT_EQ(p.dnn_model, "m.onnx");
+  EXPECT_EQ(p.dnn_width, 416);
+  EXPECT_EQ(p.dnn_height, 320);
+  EXPECT_EQ(p.dnn_layout, DnnLayout::kYoloV8);
+  EXPECT_DOUBLE_EQ(p.dnn_threshold, 0.5);
+  EXPECT_DOUBLE_EQ(p.dnn_nms, 0.6);
+  EXPECT_EQ(p.dnn_class, 2);
+  EXPECT_DOUBLE_EQ(p.detect_scale, 2);
+  EXPECT_EQ(p.detect_every, 3);
+  EXPECT_DOUBLE_EQ(p.box_margin, 0.2);
+  EXPECT_DOUBLE_EQ(p.hog_threshold, 0.7);
+  EXPECT_DOUBLE_EQ(p.shadow_ratio_min, 0.45);
+  EXPECT_DOUBLE_EQ(p.shadow_ratio_max, 0.9);
+  EXPECT_DOUBLE_EQ(p.shadow_chroma, 0.05);
+  EXPECT_FALSE(p.gain_compensation);
+  EXPECT_DOUBLE_EQ(p.still_seconds, 30);
+  EXPECT_DOUBLE_EQ(p.lighting_share, 0.5);
+  EXPECT_DOUBLE_EQ(p.lighting_gain, 0.3);
+  EXPECT_DOUBLE_EQ(p.relearn_seconds, 2);
+  EXPECT_TRUE(validate(p).ok());
+  // --dnn-size N is NxN; the default front end is bgsub.
+  o = parse({"--room", "r", "--camera", "c", "--source", "x.avi", "--dnn-size", "320"});
+  ASSERT_TRUE(o.ok()) << o.error();
+  EXPECT_EQ(o->pipeline.dnn_width, 320);
+  EXPECT_EQ(o->pipeline.dnn_height, 320);
+  EXPECT_EQ(o->pipeline.front_end, FrontEnd::kBgsub);
+}
+
 TEST(Options, HelpDocumentsEveryOption) {
   auto o = parse({"--help"});
   ASSERT_TRUE(o.ok());
@@ -48,7 +86,12 @@ TEST(Options, HelpDocumentsEveryOption) {
                           "--no-publish", "--start-time", "--fps", "--rate", "--reconnect-max", "--subtractor",
                           "--history", "--threshold", "--learning-rate", "--warmup", "--process-size", "--open",
                           "--close", "--min-blob-area", "--no-undistort", "--once", "--write-masks",
-                          "--write-overlay", "--log-level", "--help", "Exit codes"}) {
+                          "--write-overlay", "--log-level", "--help", "Exit codes", "--front-end", "hog+bgsub",
+                          "dnn+bgsub", "--shadow-ratio", "--shadow-chroma", "--no-gain-compensation",
+                          "--still-seconds", "--lighting-share", "--lighting-gain", "--relearn-seconds",
+                          "--detect-scale", "--detect-every", "--box-margin", "--hog-threshold", "--dnn-model",
+                          "--dnn-size", "--dnn-layout", "[1, N, 4+1+C]", "[1, 4+C, N]", "--dnn-threshold",
+                          "--dnn-nms", "--dnn-class", "lighting_changes", "dropped_lighting_change"}) {
     EXPECT_NE(std::string_view(kHelpText).find(opt), std::string_view::npos) << opt;
   }
 }
@@ -65,6 +108,14 @@ TEST(Options, BadCommandLinesGiveOneLine) {
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--bogus"}, "unknown option \"--bogus\""},
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--history"}, "missing value"},
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--start-time", "yesterday"}, "--start-time"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--front-end", "yolo"}, "--front-end"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--front-end", "dnn"}, "--dnn-model"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--shadow-ratio", "0.9,0.4"}, "--shadow-ratio"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--shadow-ratio", "0.5"}, "--shadow-ratio"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--lighting-share", "2"}, "--lighting-share"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--dnn-size", "10x10"}, "--dnn-size"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--dnn-layout", "v9"}, "--dnn-layout"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--detect-every", "0"}, "--detect-every"},
   };
   for (const auto& [args, want] : cases) {
     auto o = parse(args);

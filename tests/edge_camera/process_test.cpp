@@ -210,6 +210,10 @@ TEST_F(SimVideo, PublishedSilhouettesMatchTheIdealMasks) {
   EXPECT_EQ(counters["warmup"], static_cast<std::uint64_t>(warmup));
   EXPECT_EQ(counters["published"], expected);
   EXPECT_EQ(counters["dropped_corrupt_frame"], 0u);
+  // Reported from the start, none in the simulator's drifting light.
+  EXPECT_EQ(counters.count("lighting_changes"), 1u);
+  EXPECT_EQ(counters.count("dropped_lighting_change"), 1u);
+  EXPECT_EQ(counters["lighting_changes"], 0u);
   std::map<std::string, double> gauges;
   for (const auto& g : st.gauges()) gauges[g.name()] = g.value();
   EXPECT_TRUE(gauges.count("processing_ms_p99"));

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <deque>
 
 #include "test_util.hpp"
@@ -35,6 +36,7 @@ class ScriptedSource final : public FrameSource {
     f.image = scene_.frame(f.index % 2 ? cv::Rect(10, 10, 20, 30) : cv::Rect(30, 10, 20, 30),
                            static_cast<int>(f.index));
     if (s == ReadStatus::kFrame && f.index == wrong_size_at) f.image = cv::Mat(10, 10, CV_8UC3);
+    if (f.index >= gain_from) f.image.convertTo(f.image, CV_8UC3, 1.6);
     if (live_) clock_.sleep_until(clock_.now_ns() + 40 * kNsPerMs);
     return s;
   }
@@ -45,6 +47,7 @@ class ScriptedSource final : public FrameSource {
   std::vector<TimeNs> open_times;
   int closes = 0;
   std::uint64_t wrong_size_at = 1000;
+  std::uint64_t gain_from = 1000;  // frames from this index on are 1.6 times brighter
   std::size_t stop_after_opens = 0;  // sets *stop at that open
   std::atomic<bool>* stop = nullptr;
 
@@ -192,6 +195,29 @@ TEST(Runner, StopFlagEndsReconnectWaits) {
   EXPECT_EQ(source.open_times.size(), 2u);
   EXPECT_EQ(sink.flushes, 1);
   EXPECT_EQ(stats.snapshot(true).state, SourceState::kStopped);
+}
+
+TEST(Runner, LightingChangeIsCountedAndItsSecondNotPublished) {
+  ManualClock clock;
+  ScriptedSource source(clock, false, frames(60));
+  source.gain_from = 20;  // frame 20 at 0.8 s: lights on
+  Pipeline pipeline = make_pipeline(3);
+  CollectSink sink;
+  RunStats stats(clock);
+  RunnerOptions o;
+  o.rate = 0;
+  Runner runner(source, pipeline, {&sink}, clock, stats, o);
+  std::atomic<bool> stop{false};
+  EXPECT_EQ(runner.run(stop), RunOutcome::kSourceEnded);
+  const StatsSnapshot s = stats.snapshot(false);
+  EXPECT_EQ(s.lighting_changes, 1u);
+  // Frame 20 and the relearn second after it (to 1.8 s: frame 45).
+  EXPECT_EQ(s.dropped.at(std::string(kDropLightingChange)), 26u);
+  EXPECT_EQ(s.warmup, 3u);
+  EXPECT_EQ(s.published, 60u - 3u - 26u);
+  ASSERT_FALSE(sink.frames.empty());
+  EXPECT_EQ(std::count(sink.frames.begin(), sink.frames.end(), 20u), 0);
+  EXPECT_EQ(std::count(sink.frames.begin(), sink.frames.end(), 46u), 1);
 }
 
 TEST(Runner, FailedPublishIsCountedNotFatal) {

@@ -31,7 +31,9 @@ TEST(RunStats, CountsRatesWindowAndStall) {
   }
   stats.dropped(kDropCorrupt);
   stats.dropped(kDropCorrupt);
+  stats.lighting_change();
   StatsSnapshot s = stats.snapshot(true);
+  EXPECT_EQ(s.lighting_changes, 1u);
   EXPECT_EQ(s.frames_in, 25u);
   EXPECT_EQ(s.warmup, 5u);
   EXPECT_EQ(s.published, 20u);

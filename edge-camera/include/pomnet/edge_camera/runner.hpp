@@ -12,6 +12,12 @@
 //
 // File-like sources are paced at `rate` times their fps (1: real time, as the
 // camera would deliver; 0: as fast as the pipeline goes).
+//
+// Frames go to the pipeline with their capture times. A lighting change the
+// pipeline reports is counted (RunStats::lighting_change); that frame and the
+// relearning ones after it are not published, counted as dropped
+// "lighting_change": the fusion sees the camera as missing for about a second
+// instead of a room-sized blob.
 
 #include <atomic>
 #include <cstdint>

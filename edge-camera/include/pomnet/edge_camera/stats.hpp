@@ -31,6 +31,10 @@ std::string_view to_string(SourceState s);
 inline constexpr std::string_view kDropCorrupt = "corrupt_frame";
 inline constexpr std::string_view kDropWrongSize = "wrong_size";
 inline constexpr std::string_view kDropPublishFailed = "publish_failed";
+// Frames of a lighting change and of the relearning after it (not published:
+// the fusion sees the camera as missing for them).
+inline constexpr std::string_view kDropLightingChange = "lighting_change";
+inline constexpr std::string_view kDropDetectorFailed = "detector_failed";
 
 struct StatsSnapshot {
   TimeNs time_ns = 0;
@@ -41,6 +45,7 @@ struct StatsSnapshot {
   std::uint64_t bytes_published = 0;  // RLE mask bytes of those
   std::uint64_t source_lost = 0;      // live source stopped delivering
   std::uint64_t reconnects = 0;       // successful re-opens
+  std::uint64_t lighting_changes = 0; // global lighting changes detected (each starts a relearn)
   std::map<std::string, std::uint64_t> dropped;  // by reason
   double fps_in = 0;          // frames in per second over the window
   double fps_published = 0;   // published per second over the window
@@ -66,6 +71,7 @@ class RunStats {
   void processing_time(double ms);
   void source_lost();
   void reconnected();
+  void lighting_change();
   void error(std::string message);
 
   // stall_after_ns: a running live source with no frame for that long is
