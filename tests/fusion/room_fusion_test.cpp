@@ -133,6 +133,17 @@ TEST_F(RoomFusionTest, TracksFollowPeopleAndBindTheirTag) {
   }
 }
 
+// A flood of readings between two sets: the tracker takes 4,096, the rest
+// are counted, never silently lost.
+TEST_F(RoomFusionTest, ReadingsBeyondTheTrackersBoundAreCounted) {
+  for (int i = 0; i < 4100; ++i) ASSERT_TRUE(fusion_->add_uwb({"7", {}, ms(990), 1.6, 2.4, 1.0, 0.2}));
+  EXPECT_EQ(status_.counter_value("dropped_tracker_readings"), 4u);
+  const auto sets = one_set({{1.6, 2.4}}, ms(1000));
+  ASSERT_EQ(sets.size(), 1u);
+  ASSERT_TRUE(fusion_->add_uwb({"7", {}, ms(1030), 1.6, 2.4, 1.0, 0.2}));
+  EXPECT_EQ(status_.counter_value("dropped_tracker_readings"), 4u) << "the bound is per set";
+}
+
 TEST_F(RoomFusionTest, AStaleTagReadingIsNotUsed) {
   ASSERT_TRUE(fusion_->add_uwb({"7", {}, ms(100), 1.6, 2.4, 1.0, 0.2}));  // 0.9 s old
   const auto sets = one_set({{1.6, 2.4}}, ms(1000));

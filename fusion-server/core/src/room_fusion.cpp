@@ -113,7 +113,7 @@ RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bo
   status_.counter("detections_not_scored");
   status_.counter("frames_missing");
   for (const char* reason : {"unknown_camera", "decode_error", "wrong_size", "duplicate", "late",
-                             "out_of_order", "uwb_outside_room", "uwb_invalid"})
+                             "out_of_order", "uwb_outside_room", "uwb_invalid", "tracker_readings"})
     status_.counter(std::string("dropped_") + reason);
 }
 
@@ -178,8 +178,13 @@ bool RoomFusion::add_uwb(align::TagReading r) {
     return false;
   }
   if (r.person.empty()) r.person = person_of(room_, r.tag);
-  // (Bounded: a room's tags send a few readings per set.)
-  if (readings_since_set_.size() < 4096) readings_since_set_.push_back({r.tag, r.x, r.y, r.sigma, r.time_ns});
+  // Bounded (a room's tags send a few readings per set): beyond it the
+  // reading still enters POM's tag window, only the tracker misses it.
+  if (readings_since_set_.size() < kMaxTrackerReadings) {
+    readings_since_set_.push_back({r.tag, r.x, r.y, r.sigma, r.time_ns});
+  } else {
+    drop("tracker_readings");
+  }
   tags_.add(std::move(r));
   return true;
 }

@@ -145,6 +145,7 @@ class RoomFusion {
   std::vector<pom::View> views_;
   std::vector<double> uwb_term_;
   std::vector<pom::TagReading> uwb_readings_;
+  static constexpr std::size_t kMaxTrackerReadings = 4096;  // per set; more are counted as dropped_tracker_readings
   track::Tracker tracker_;
   std::vector<track::TagObservation> readings_since_set_;  // for the tracker
   std::vector<track::Observation> observations_;
