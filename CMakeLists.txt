@@ -23,6 +23,12 @@ include(PomnetIdl)
 include(GNUInstallDirs)
 
 find_package(Threads REQUIRED)
+# Cross builds of the pure libraries and their tests only (deploy/cross-arm64.sh).
+option(POMNET_PURE_ONLY "Build only the pure libraries (core rle pomfile mcap pom align) and their tests" OFF)
+if(POMNET_PURE_ONLY)
+  include(PomnetPureOnly)
+  return()
+endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d)
 find_package(Protobuf REQUIRED)

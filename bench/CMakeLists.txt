@@ -1,5 +1,7 @@
 # Benchmark programs: each prints its own figures (see the issues for targets).
 find_package(benchmark REQUIRED)
+# Every bench parses its flags with the options layer.
+link_libraries(pomnet::options)
 add_subdirectory(rle)
 add_subdirectory(pom)
 add_subdirectory(sim)
@@ -10,3 +12,5 @@ add_subdirectory(edge_camera)
 add_subdirectory(record)
 add_subdirectory(fusion)
 add_subdirectory(scale)
+add_subdirectory(view)
+add_subdirectory(soak)

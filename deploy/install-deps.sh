@@ -12,8 +12,11 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libzstd-dev liblz4-dev
   clang libclang-rt-14-dev
-  iproute2 procps
+  iproute2 procps faketime
   opencv-doc
+  libcli11-dev libhwy-dev
+  libwebsocketpp-dev libasio-dev
+  chromium
 )
 # Node.js runs the independent MCAP reader of the record tests; a machine that
 # already has node and npm (from anywhere) keeps them.

@@ -8,6 +8,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS objdetect dnn)
 pomnet_library(NAME edge_camera
   SOURCES
     src/source.cpp
+    src/frame_time.cpp
     src/pipeline_options.cpp
     src/background.cpp
     src/detector.cpp
@@ -17,7 +18,7 @@ pomnet_library(NAME edge_camera
     src/debug_writer.cpp
     src/options.cpp
   PUBLIC_DEPS pomnet::core pomnet::geometry opencv_core opencv_video
-  PRIVATE_DEPS pomnet::rle opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d
+  PRIVATE_DEPS pomnet::rle pomnet::dds_options pomnet::options opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d
     opencv_objdetect opencv_dnn)
 
 # pomnet::edge_camera_dds — the DDS adapter (silhouette writer, status bridge)

@@ -9,11 +9,11 @@ int main(int argc, char** argv) {
   auto options = parse_args(argc, argv);
   if (!options) {
     std::fprintf(stderr, "pomnet-edge-camera: %s\n", options.error().c_str());
-    return kExitUsage;
+    return pomnet::kExitUsage;
   }
   if (options->help) {
-    std::fputs(kHelpText, stdout);
-    return kExitOk;
+    std::fputs(options->help_output.c_str(), stdout);
+    return pomnet::kExitOk;
   }
   return run_app(*options);
 }

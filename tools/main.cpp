@@ -1,9 +1,9 @@
 // pomnet: one executable, one subcommand per tool. Each subcommand is a
-// function in its own library under tools/<name>/.
-#include <cstdio>
-#include <cstring>
+// function in its own library under tools/<name>/, listed once in
+// command_list.inc; it parses its own options (pomnet/options/options.hpp).
 #include <string_view>
 
+#include "pomnet/options/options.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace {
@@ -20,29 +20,23 @@ const Command kCommands[] = {
 #undef POMNET_COMMAND
 };
 
-void print_usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: pomnet <command> [options]\n"
-               "       pomnet <command> --help\n\ncommands:\n");
-  for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    print_usage(stderr);
-    return 2;
-  }
-  const std::string_view name = argv[1];
-  if (name == "--help" || name == "-h" || name == "help") {
-    print_usage(stdout);
-    return 0;
-  }
+  CLI::App app{"The pomnet tools; `pomnet <command> --help` describes each command.", "pomnet"};
+  pomnet::options::setup(app, "<command> [options]\n       pomnet <command> --help");
   for (const auto& c : kCommands) {
-    if (name == c.name) return c.run(argc - 1, argv + 1);
+    // The command's own arguments, --help included, go to its function.
+    app.add_subcommand(c.name, c.summary)->prefix_command()->set_help_flag();
   }
-  std::fprintf(stderr, "pomnet: unknown command '%s'\n", argv[1]);
-  print_usage(stderr);
-  return 2;
+  app.require_subcommand(1);
+  if (argc >= 2 && std::string_view(argv[1]) == "help") {
+    const char* help[] = {argv[0], "--help"};
+    return pomnet::options::parse(app, 2, help).value_or(pomnet::kExitOk);
+  }
+  if (const auto code = pomnet::options::parse(app, argc, argv)) return *code;
+  for (const auto& c : kCommands) {
+    if (argv[1] == std::string_view(c.name)) return c.run(argc - 1, argv + 1);
+  }
+  return pomnet::kExitUsage;  // not reached: CLI11 refused anything else
 }

@@ -36,6 +36,7 @@
 #include <Eigen/Core>
 
 #include "pomnet/config/room.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/edge_camera/pipeline.hpp"
 #include "pomnet/edge_camera/stats.hpp"
 #include "pomnet/geometry/camera_model.hpp"
@@ -193,23 +194,21 @@ int main(int argc, char** argv) {
   std::string camera_id = "cam0";
   int max_frames = 400, warmup = 25, detector_frames = 40;
   bool vtest = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has = i + 1 < argc;
-    if (a == "--video" && has) video = argv[++i];
-    else if (a == "--masks" && has) masks = argv[++i];
-    else if (a == "--room" && has) room_file = argv[++i];
-    else if (a == "--camera" && has) camera_id = argv[++i];
-    else if (a == "--frames" && has) max_frames = std::stoi(argv[++i]);
-    else if (a == "--warmup" && has) warmup = std::stoi(argv[++i]);
-    else if (a == "--detector-frames" && has) detector_frames = std::stoi(argv[++i]);
-    else if (a == "--no-vtest") vtest = false;
-    else {
-      std::fprintf(stderr, "usage: bench_edge_camera [--video FILE] [--masks DIR] [--room FILE] [--camera ID] "
-                           "[--frames N] [--warmup N] [--detector-frames N] [--no-vtest]\n");
-      return 2;
-    }
-  }
+  CLI::App app{"Times the edge camera's silhouette pipeline per front end on simulated video, masks and\n"
+               "OpenCV's vtest.avi.", "bench_edge_camera"};
+  options::setup(app, "[options]");
+  app.add_option("--video", video, "a video to time instead of simulating one (default: simulated)")
+      ->option_text("FILE");
+  app.add_option("--masks", masks, "the ideal masks of that video (default: none)")->option_text("DIR");
+  app.add_option("--room", room_file, "room description")->option_text("FILE");
+  app.add_option("--camera", camera_id, "the camera of the room")->option_text("ID");
+  app.add_option("--frames", max_frames, "frames to time")->option_text("N")->check(options::whole(1, 1000000));
+  app.add_option("--warmup", warmup, "warm-up frames (not timed)")->option_text("N")->check(options::whole(0, 1000000));
+  app.add_option("--detector-frames", detector_frames, "frames to time the people detectors on")
+      ->option_text("N")
+      ->check(options::whole(1, 1000000));
+  app.add_flag_callback("--no-vtest", [&vtest] { vtest = false; }, "skip OpenCV's vtest.avi");
+  if (const auto code = options::parse(app, argc, argv)) return *code;
   auto room = config::load_room(room_file);
   if (!room) {
     std::fprintf(stderr, "%s\n", room.error().c_str());

@@ -13,13 +13,18 @@
 
 #include "pomnet/metrics/csv.hpp"
 #include "pomnet/metrics/metrics.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/metrics/report.hpp"
 
 using namespace pomnet;
 using namespace pomnet::metrics;
 
 int main(int argc, char** argv) {
-  const long frames = argc > 1 ? std::atol(argv[1]) : 9000;
+  long frames = 9000;
+  CLI::App app{"Times pomnet eval's metrics on a generated truth and detections.", "bench_eval"};
+  options::setup(app, "[FRAMES]");
+  app.add_option("frames", frames, "frames of the generated truth")->option_text("FRAMES")->check(options::whole(1, 100000000));
+  if (const auto code = options::parse(app, argc, argv)) return *code;
   const auto dir = std::filesystem::temp_directory_path() / "pomnet_bench_eval";
   std::filesystem::create_directories(dir);
   std::mt19937_64 rng(1);

@@ -30,6 +30,8 @@
 #include "Silhouette.h"
 #include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
+#include "pomnet/dds/participant_options.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/partition.hpp"
@@ -60,21 +62,36 @@ double percentile(std::vector<double> v, double p) {
 
 int bench_main(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
-    if (arg == "--rooms") a.rooms = std::atoi(next().c_str());
-    else if (arg == "--view") std::sscanf(next().c_str(), "%dx%d", &a.view_w, &a.view_h);
-    else if (arg == "--seconds") a.seconds = std::atof(next().c_str());
-    else if (arg == "--missing-camera") a.missing_camera = true;
-    else if (arg == "--max-wait-ms") a.max_wait = std::chrono::milliseconds(std::max(0, std::atoi(next().c_str())));
-    else if (arg == "--profile") a.profile = next();
-    else if (arg == "--domain") a.domain = std::atoi(next().c_str());
-    else {
-      std::fprintf(stderr, "usage: bench_fusion [--rooms N] [--view WxH] [--seconds S] [--missing-camera] [--max-wait-ms N] [--profile F] [--domain N]\n");
-      return 2;
-    }
-  }
+  CLI::App app{"Runs the fusion server in this process on N simulated rooms over loopback DDS and prints\n"
+               "its latency and throughput.", "bench_fusion"};
+  options::setup(app, "[options]");
+  app.add_option("--rooms", a.rooms, "rooms served")->option_text("N")->check(options::whole(1, 1000));
+  options::add_parsed(
+      app, "--view", "WxH", "POM view size of every camera",
+      [&a](const std::string& v) {
+        const auto x = v.find('x');
+        std::string w = v.substr(0, x), h = x == std::string::npos ? "" : v.substr(x + 1);
+        if (x == std::string::npos || !options::whole(1, 10000)(w).empty() || !options::whole(1, 10000)(h).empty())
+          return Status::error("needs WxH, e.g. 320x240, not '" + v + "'");
+        a.view_w = std::stoi(w);
+        a.view_h = std::stoi(h);
+        return Status::ok_status();
+      },
+      std::to_string(a.view_w) + "x" + std::to_string(a.view_h));
+  options::add_seconds(app, "--seconds", a.seconds, "how long to publish", 0.1, 1e6);
+  app.add_flag("--missing-camera", a.missing_camera, "one camera of each room publishes nothing");
+  options::add_parsed(
+      app, "--max-wait-ms", "N", "the server's --max-wait-ms",
+      [&a](const std::string& v) {
+        std::string t = v;
+        if (auto e = options::whole(0, 60000)(t); !e.empty()) return Status::error(e);
+        a.max_wait = std::chrono::milliseconds(std::stoi(v));
+        return Status::ok_status();
+      },
+      std::to_string(a.max_wait.count()));
+  std::string profile_name;
+  dds::add_participant_options(app, a.profile, profile_name, a.domain);
+  if (const auto code = options::parse(app, argc, argv)) return *code;
   auto base = config::load_room(POMNET_SOURCE_DIR "/deploy/rooms/paper-room.textproto");
   if (!base) {
     std::fprintf(stderr, "%s\n", base.error().c_str());

@@ -7,6 +7,8 @@
 // Prints ms per frame (median, p90; thread CPU time and wall time),
 // iterations, the ratio, the largest difference, peak RSS and whether each
 // target holds (judged on CPU time, best of --repeat solves per frame). Run it pinned to one core: taskset -c 1 bench_pom.
+// --kernels avx512,avx2,scalar times the fast solver once per kernel target,
+// frame by frame in turn (same load), and compares each with the first.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -18,11 +20,13 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "pomnet/options/options.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
 #include "pomnet/geometry.hpp"
@@ -68,8 +72,11 @@ double percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
-std::unique_ptr<pom::Solver> make_solver(const Scene& s, pom::SolverKind kind) {
-  auto solver = pom::Solver::create(s.geometry, s.params, pom::SolverOptions{kind, 1, true});
+std::unique_ptr<pom::Solver> make_solver(const Scene& s, pom::SolverKind kind,
+                                         pom::KernelTarget kernels = pom::KernelTarget::automatic) {
+  pom::SolverOptions options{kind, 1, true};
+  options.kernels = kernels;
+  auto solver = pom::Solver::create(s.geometry, s.params, options);
   if (!solver) {
     std::fprintf(stderr, "bench_pom: %s\n", solver.error().c_str());
     std::exit(1);
@@ -236,37 +243,53 @@ void print(const char* name, const Figures& f) {
 }
 
 struct Comparison {
-  Figures naive, fast;
+  Figures naive, fast;  // fast: the first kernel target's
+  std::vector<Figures> targets;  // per kernel target, fast
   bool with_naive = false;
   double cpu_ratio = 0, best_ratio = 0, wall_ratio = 0, max_dq = 0;
 };
 
-// Runs both solvers on a scene, frame by frame in turn so that both see the
-// same load (naive on the first naive_frames frames, none when 0), and prints
-// the figures.
-Comparison compare(const Scene& s, std::size_t naive_frames, int naive_repeats, int fast_repeats) {
+// Runs the naive solver and the fast one with each kernel target on a
+// scene, frame by frame in turn so that all see the same load (naive on the
+// first naive_frames frames, none when 0), and prints the figures.
+Comparison compare(const Scene& s, std::size_t naive_frames, int naive_repeats, int fast_repeats,
+                   const std::vector<pom::KernelTarget>& kernels) {
   std::printf("%s\n", s.name.c_str());
   Comparison c;
   c.with_naive = naive_frames > 0;
   auto naive = make_solver(s, pom::SolverKind::naive);
-  auto fast = make_solver(s, pom::SolverKind::fast);
+  std::vector<std::unique_ptr<pom::Solver>> fast;
+  for (pom::KernelTarget k : kernels) fast.push_back(make_solver(s, pom::SolverKind::fast, k));
+  c.targets.resize(fast.size());
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
     if (i < naive_frames) solve_frame(*naive, s, i, naive_repeats, c.naive);
-    solve_frame(*fast, s, i, fast_repeats, c.fast);
+    for (std::size_t t = 0; t < fast.size(); ++t) solve_frame(*fast[t], s, i, fast_repeats, c.targets[t]);
   }
   summarise(c.naive);
-  summarise(c.fast);
+  for (auto& f : c.targets) summarise(f);
+  c.fast = c.targets.front();
   if (c.with_naive) print("naive", c.naive);
-  print("fast", c.fast);
-  std::printf("  fast: %.1f frames/s by cpu time (best of %d: %.1f), %.1f by wall time\n", 1000 / c.fast.cpu_median_ms,
-              c.fast.repeats, 1000 / c.fast.cpu_best_median_ms, 1000 / c.fast.median_ms);
+  for (std::size_t t = 0; t < fast.size(); ++t) {
+    const char* name = pom::kernel_target_name(fast[t]->kernel_target());
+    print(name, c.targets[t]);
+    if (t > 0) {
+      const Figures& f0 = c.targets.front();
+      const Figures& f = c.targets[t];
+      std::printf("  %-6s / %-6s: cpu %.2fx (best of repeats: %.2fx), wall %.2fx; max |dq| %.2g\n", name,
+                  pom::kernel_target_name(fast.front()->kernel_target()), f.cpu_median_ms / f0.cpu_median_ms,
+                  f.cpu_best_median_ms / f0.cpu_best_median_ms, f.median_ms / f0.median_ms, max_difference(f0, f));
+    }
+  }
+  std::printf("  fast (%s): %.1f frames/s by cpu time (best of %d: %.1f), %.1f by wall time\n",
+              pom::kernel_target_name(fast.front()->kernel_target()), 1000 / c.fast.cpu_median_ms, c.fast.repeats,
+              1000 / c.fast.cpu_best_median_ms, 1000 / c.fast.median_ms);
   if (c.with_naive) {
     c.cpu_ratio = c.naive.cpu_median_ms / c.fast.cpu_median_ms;
     c.best_ratio = c.naive.cpu_best_median_ms / c.fast.cpu_best_median_ms;
     c.wall_ratio = c.naive.median_ms / c.fast.median_ms;
-    c.max_dq = max_difference(c.naive, c.fast);
+    for (const auto& f : c.targets) c.max_dq = std::max(c.max_dq, max_difference(c.naive, f));
     std::printf("  ratio naive/fast (medians): cpu %.1fx (best of repeats: %.1fx), wall %.1fx; "
-                "max |q_naive - q_fast| %.2g over %zu frames\n",
+                "max |q_naive - q_fast| %.2g over %zu frames (every kernel target)\n",
                 c.cpu_ratio, c.best_ratio, c.wall_ratio, c.max_dq, c.naive.answers.size());
   }
   return c;
@@ -298,56 +321,81 @@ int main(int argc, char** argv) {
   int repeats = 3;
   int view_w = 640, view_h = 480;
   double k1 = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::printf(
-          "usage: bench_pom [--frames N] [--naive-frames N] [--repeat R] [--view WxH] [--k1 K] [--fast-only]\n"
-          "  --frames N        frames of the generated room (b) for fast (default 30)\n"
-          "  --naive-frames N  how many of them naive solves, once each (default 10; ~1-2 s each)\n"
-          "  --repeat R        solves of each frame by fast, and by naive on (a) (default 3)\n"
-          "  --view WxH        POM view size of the generated room (b) (default 640x480)\n"
-          "  --k1 K            give (b)'s cameras this radial distortion instead of theirs (e.g. 0.3:\n"
-          "                    blank undistorted corners, so each view has a valid-pixel mask)\n"
-          "  --fast-only       time the fast solver only (no ratios, no ratio verdicts)\n"
-          "Times are per frame: the solving thread's CPU time and wall time, medians and\n"
-          "p90 over every solve, and the median over frames of each frame's fastest solve\n"
-          "(CPU time) of its repeats, which the verdicts use: the cores are shared and a\n"
-          "loaded machine slows every solve. The two solvers take turns frame by frame.\n"
-          "Run pinned to one core: taskset -c 1 bench_pom\n");
-      return 0;
-    } else if (a == "--frames" && i + 1 < argc) {
-      frames_b = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--naive-frames" && i + 1 < argc) {
-      naive_frames_b = static_cast<std::size_t>(std::max(1, std::atoi(argv[++i])));
-    } else if (a == "--repeat" && i + 1 < argc) {
-      repeats = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--view" && i + 1 < argc) {
-      if (std::sscanf(argv[++i], "%dx%d", &view_w, &view_h) != 2 || view_w < 1 || view_h < 1) {
-        std::fprintf(stderr, "bench_pom: --view wants WxH, e.g. 320x240, not '%s'\n", argv[i]);
-        return 2;
-      }
-    } else if (a == "--k1" && i + 1 < argc) {
-      char* end = nullptr;
-      k1 = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !std::isfinite(k1)) {
-        std::fprintf(stderr, "bench_pom: --k1 wants a number, not '%s'\n", argv[i]);
-        return 2;
-      }
-    } else if (a == "--fast-only") {
-      naive = false;
-    } else {
-      std::fprintf(stderr, "bench_pom: unknown argument '%s' (see --help)\n", a.c_str());
+  std::vector<pom::KernelTarget> kernels{pom::KernelTarget::automatic};
+  {
+    namespace options = pomnet::options;
+    CLI::App app{"Times the POM solvers per frame: naive and fast on the reference room (a) and a generated\n"
+                 "room (b).", "bench_pom"};
+    options::setup(app, "[options]",
+                   "Times are per frame: the solving thread's CPU time and wall time, medians and\n"
+                   "p90 over every solve, and the median over frames of each frame's fastest solve\n"
+                   "(CPU time) of its repeats, which the verdicts use: the cores are shared and a\n"
+                   "loaded machine slows every solve. The two solvers take turns frame by frame.\n"
+                   "Run pinned to one core: taskset -c 1 bench_pom");
+    app.add_option("--frames", frames_b, "frames of the generated room (b) for fast")
+        ->option_text("N")
+        ->check(options::whole(1, 1000000));
+    app.add_option("--naive-frames", naive_frames_b, "how many of them naive solves, once each (~1-2 s each)")
+        ->option_text("N")
+        ->check(options::whole(1, 1000000));
+    app.add_option("--repeat", repeats, "solves of each frame by fast, and by naive on (a)")
+        ->option_text("R")
+        ->check(options::whole(1, 1000000));
+    options::add_parsed(
+        app, "--view", "WxH", "POM view size of the generated room (b)",
+        [&](const std::string& v) {
+          const auto x = v.find('x');
+          std::string w = v.substr(0, x), h = x == std::string::npos ? "" : v.substr(x + 1);
+          if (x == std::string::npos || !options::whole(1, 100000)(w).empty() || !options::whole(1, 100000)(h).empty())
+            return Status::error("wants WxH, e.g. 320x240, not '" + v + "'");
+          view_w = std::stoi(w);
+          view_h = std::stoi(h);
+          return Status::ok_status();
+        },
+        std::to_string(view_w) + "x" + std::to_string(view_h));
+    app.add_option("--k1", k1,
+                   "give (b)'s cameras this radial distortion instead of theirs (e.g. 0.3:\n"
+                   "blank undistorted corners, so each view has a valid-pixel mask) (default: theirs)")
+        ->option_text("K")
+        ->check(options::number(-1e6, 1e6));
+    app.add_flag_callback("--fast-only", [&naive] { naive = false; },
+                          "time the fast solver only (no ratios, no ratio verdicts)");
+    options::add_parsed(
+        app, "--kernels", "LIST",
+        "the fast solver's kernel targets, comma-separated, each timed in\n"
+        "turn frame by frame (default auto; the ratios and verdicts use the\n"
+        "first); this CPU runs: auto, " + pom::available_kernel_target_names(),
+        [&kernels](const std::string& list) {
+          kernels.clear();
+          for (std::size_t at = 0; at <= list.size();) {
+            const std::size_t end = std::min(list.find(',', at), list.size());
+            auto k = pom::parse_kernel_target(std::string_view(list).substr(at, end - at));
+            if (!k) return k.status();
+            kernels.push_back(*k);
+            at = end + 1;
+          }
+          return Status::ok_status();
+        });
+    if (const auto code = options::parse(app, argc, argv)) return *code;
+  }
+  std::string names;
+  for (pom::KernelTarget k : kernels) {
+    pom::SolverOptions options;
+    options.kernels = k;
+    auto probe = pom::Solver::create(pom::Geometry{1, 1, 1, {{PomRect::not_visible()}}, {}}, {}, options);
+    if (!probe) {
+      std::fprintf(stderr, "bench_pom: --kernels: %s\n", probe.error().c_str());
       return 2;
     }
+    names += std::string(names.empty() ? "" : ", ") + pom::kernel_target_name((*probe)->kernel_target());
   }
-  const bool simd = pom::Solver::create(pom::Geometry{1, 1, 1, {{PomRect::not_visible()}}, {}}, {}).value()->uses_simd();
-  std::printf("bench_pom: fast kernels %s, one thread; load average at start: %s\n",
-              simd ? "AVX-512 (double)" : "scalar (no AVX-512)", load_average().c_str());
+  std::printf("bench_pom: fast kernels %s (this CPU runs: %s), double precision, one thread; load average at "
+              "start: %s\n",
+              names.c_str(), pom::available_kernel_target_names().c_str(), load_average().c_str());
   bool ok = true;
   Scene a;
   if (reference_scene(a)) {
-    const Comparison c = compare(a, naive ? a.frames.size() : 0, repeats, repeats);
+    const Comparison c = compare(a, naive ? a.frames.size() : 0, repeats, repeats, kernels);
     if (c.with_naive) {
       verdict("fast >= 5x naive on (a), cpu best-of-repeats medians", c.best_ratio >= 5, ok);
       verdict("max |q_naive - q_fast| <= 1e-4 on (a)", c.max_dq <= 1e-4, ok);
@@ -355,7 +403,7 @@ int main(int argc, char** argv) {
   }
   Scene b;
   if (generated_scene(b, frames_b, view_w, view_h, k1)) {
-    const Comparison c = compare(b, naive ? naive_frames_b : 0, 1, repeats);
+    const Comparison c = compare(b, naive ? naive_frames_b : 0, 1, repeats, kernels);
     if (c.with_naive) {
       verdict("fast >= 20x naive on (b), cpu medians (naive solved once per frame)", c.cpu_ratio >= 20, ok);
       verdict("max |q_naive - q_fast| <= 1e-4 on (b)", c.max_dq <= 1e-4, ok);

@@ -43,6 +43,7 @@
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/mcap/mcap.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/record/record_common.hpp"
 
 namespace {
@@ -372,23 +373,16 @@ int main(int argc, char** argv) {
   double seconds = 4;
   bool replay_only = false;
   std::string dir = std::filesystem::temp_directory_path().string();
-  for (int i = 1; i < argc; ++i) {
-    const bool has_value = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--messages") && has_value) n = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seconds") && has_value) seconds = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--dir") && has_value) dir = argv[++i];
-    else if (!std::strcmp(argv[i], "--replay-only")) replay_only = true;
-    else {
-      const bool help = !std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h");
-      std::fprintf(help ? stdout : stderr,
-                   "usage: bench_record [--messages N] [--seconds S] [--dir DIR] [--replay-only]\n"
-                   "  --messages N   silhouettes of the writer and streaming sections (default 200000)\n"
-                   "  --seconds S    length of the replay and record-over-DDS runs (default 4)\n"
-                   "  --dir DIR      where the files go (default the temporary directory)\n"
-                   "  --replay-only  only sections 2 and 5 (replay timing)\n");
-      return help ? 0 : 2;
-    }
-  }
+  namespace options = pomnet::options;
+  CLI::App app{"Times the MCAP writer, replay scheduling, real replays and recording over DDS.", "bench_record"};
+  options::setup(app, "[options]");
+  app.add_option("--messages", n, "silhouettes of the writer and streaming sections")
+      ->option_text("N")
+      ->check(options::whole(1, 100000000));
+  options::add_seconds(app, "--seconds", seconds, "length of the replay and record-over-DDS runs", 0.1, 1e6);
+  app.add_option("--dir", dir, "where the files go (default the temporary directory)")->option_text("DIR");
+  app.add_flag("--replay-only", replay_only, "only sections 2 and 5 (replay timing)");
+  if (const auto code = options::parse(app, argc, argv)) return *code;
   if (!replay_only) bench_writer(n, dir);
   bench_replay_schedule(seconds);
   bench_real_replay(seconds, dir, false);

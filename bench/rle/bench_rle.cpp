@@ -24,6 +24,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pomnet/options/options.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/rle.hpp"
 
@@ -327,24 +328,23 @@ int main(int argc, char** argv) {
   int reps = 9;
   fs::path images = fs::path(POMNET_SHARED_DIR) / "pom-reference" / "images";
   fs::path dump;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if ((a == "--frames" || a == "--reps" || a == "--images" || a == "--dump") && i + 1 < argc) {
-      const std::string v = argv[++i];
-      if (a == "--dump") dump = v;
-      if (a == "--frames") frames_n = std::max(1, std::atoi(v.c_str()));
-      if (a == "--reps") reps = std::max(1, std::atoi(v.c_str()));
-      if (a == "--images") images = v;
-    } else {
-      std::printf(
-          "bench_rle: pomnet RLE vs PNG vs raw bit-packed masks\n"
-          "  --frames N    synthetic 640x480 silhouette frames (default 40)\n"
-          "  --reps N      timing repetitions, the median is printed (default 9)\n"
-          "  --images DIR  reference 160x120 views (default %s)\n"
-          "  --dump DIR    also write the synthetic silhouettes there as PNG\n",
-          images.string().c_str());
-      return a == "--help" || a == "-h" ? 0 : 2;
-    }
+  {
+    namespace options = pomnet::options;
+    std::string images_dir = images.string(), dump_dir;
+    CLI::App app{"pomnet RLE vs PNG vs raw bit-packed masks.", "bench_rle"};
+    options::setup(app, "[options]");
+    app.add_option("--frames", frames_n, "synthetic 640x480 silhouette frames")
+        ->option_text("N")
+        ->check(options::whole(1, 1000000));
+    app.add_option("--reps", reps, "timing repetitions, the median is printed")
+        ->option_text("N")
+        ->check(options::whole(1, 1000000));
+    app.add_option("--images", images_dir, "reference 160x120 views")->option_text("DIR");
+    app.add_option("--dump", dump_dir, "also write the synthetic silhouettes there as PNG (default: not)")
+        ->option_text("DIR");
+    if (const auto code = options::parse(app, argc, argv)) return *code;
+    images = images_dir;
+    if (!dump_dir.empty()) dump = dump_dir;
   }
   cv::setNumThreads(1);
   {

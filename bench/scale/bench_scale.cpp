@@ -66,6 +66,7 @@
 #include "NodeStatus.h"
 #include "Silhouette.h"
 #include "../support/walking_frames.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/child_process.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
@@ -465,34 +466,38 @@ int run_bench(const Args& a, const char* self) {
 
 int main(int argc, char** argv) {
   if (argc >= 9 && std::string_view(argv[1]) == "--publish") return pomnet::run_publisher(argv + 2);
+  namespace options = pomnet::options;
   pomnet::Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
-    if (arg == "--rooms") a.rooms = std::atoi(next().c_str());
-    else if (arg == "--cameras") a.cameras = std::atoi(next().c_str());
-    else if (arg == "--fps") a.fps = std::atoi(next().c_str());
-    else if (arg == "--view") std::sscanf(next().c_str(), "%dx%d", &a.view_w, &a.view_h);
-    else if (arg == "--servers") a.servers = std::atoi(next().c_str());
-    else if (arg == "--seconds") a.seconds = std::atof(next().c_str());
-    else if (arg == "--discovery-s") a.discovery_s = std::atof(next().c_str());
-    else if (arg == "--discovery") a.discovery = next();
-    else if (arg == "--room") a.room_file = next();
-    else if (arg == "--no-netns") a.netns = false;
-    else if (arg == "--domain") a.domain = std::atoi(next().c_str());
-    else {
-      std::fprintf(stderr,
-                   "usage: bench_scale [--rooms N] [--cameras N] [--fps N] [--view WxH] [--servers N] [--seconds S]\n"
-                   "                   [--discovery-s S] [--discovery unicast|multicast|server] [--room FILE]\n"
-                   "                   [--no-netns] [--domain N]\n");
-      return 2;
-    }
-  }
-  if (a.rooms < 1 || a.cameras < 1 || a.fps < 1 || a.servers < 1 || a.seconds < 5 ||
-      (a.discovery != "unicast" && a.discovery != "server" && a.discovery != "multicast")) {
-    std::fprintf(stderr, "bench_scale: bad arguments (see the usage)\n");
-    return 2;
-  }
+  CLI::App app{"Runs fusion servers for N rooms of M cameras, each camera its own publishing process\n"
+               "(in its own network namespace), and prints the servers' load and latency.", "bench_scale"};
+  options::setup(app, "[options]");
+  app.add_option("--rooms", a.rooms, "rooms")->option_text("N")->check(options::whole(1, 10000));
+  app.add_option("--cameras", a.cameras, "cameras per room")->option_text("N")->check(options::whole(1, 64));
+  app.add_option("--fps", a.fps, "frames per second of each camera")->option_text("N")->check(options::whole(1, 1000));
+  options::add_parsed(
+      app, "--view", "WxH", "POM view size of every camera",
+      [&a](const std::string& v) {
+        const auto x = v.find('x');
+        std::string w = v.substr(0, x), h = x == std::string::npos ? "" : v.substr(x + 1);
+        if (x == std::string::npos || !options::whole(1, 10000)(w).empty() || !options::whole(1, 10000)(h).empty())
+          return pomnet::Status::error("needs WxH, e.g. 160x120, not '" + v + "'");
+        a.view_w = std::stoi(w);
+        a.view_h = std::stoi(h);
+        return pomnet::Status::ok_status();
+      },
+      std::to_string(a.view_w) + "x" + std::to_string(a.view_h));
+  app.add_option("--servers", a.servers, "fusion servers sharing the rooms")
+      ->option_text("N")
+      ->check(options::whole(1, 1000));
+  options::add_seconds(app, "--seconds", a.seconds, "how long the cameras publish", 5, 1e6);
+  options::add_seconds(app, "--discovery-s", a.discovery_s, "time given to discovery before publishing", 0, 3600);
+  app.add_option("--discovery", a.discovery, "DDS discovery")
+      ->option_text("unicast|multicast|server")
+      ->check(options::one_of({"unicast", "multicast", "server"}));
+  app.add_option("--room", a.room_file, "the room every room copies")->option_text("FILE");
+  app.add_flag_callback("--no-netns", [&a] { a.netns = false; }, "no network namespaces (all on loopback)");
+  app.add_option("--domain", a.domain, "DDS domain id, 0..232")->option_text("N")->check(options::whole(0, 232));
+  if (const auto code = options::parse(app, argc, argv)) return *code;
   try {
     return pomnet::run_bench(a, "/proc/self/exe");
   } catch (const std::exception& e) {

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "pomnet/options/options.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/sim/simulator.hpp"
 
@@ -147,11 +148,18 @@ bool run_whole(const sim::Simulator& simulator, const std::filesystem::path& dir
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 4.0;
-  const std::string path =
-      argc > 2 ? argv[2] : POMNET_SOURCE_DIR "/deploy/scenarios/paper.textproto";
-  const std::string hard_path =
-      argc > 3 ? argv[3] : POMNET_SOURCE_DIR "/deploy/scenarios/paper-hard.textproto";
+  double seconds = 4.0;
+  std::string path = POMNET_SOURCE_DIR "/deploy/scenarios/paper.textproto";
+  std::string hard_path = POMNET_SOURCE_DIR "/deploy/scenarios/paper-hard.textproto";
+  {
+    CLI::App app{"Times the simulator's rendering on the paper's scenario and its hard variant.", "bench_sim"};
+    options::setup(app, "[SECONDS [SCENARIO [HARD_SCENARIO]]]");
+    options::add_seconds(app, "seconds", seconds, "seconds of each scenario to simulate", 0.04, 1e6)
+        ->option_text("SECONDS");
+    app.add_option("scenario", path, "the scenario")->option_text("SCENARIO");
+    app.add_option("hard", hard_path, "the hard scenario")->option_text("HARD_SCENARIO");
+    if (const auto code = options::parse(app, argc, argv)) return *code;
+  }
   auto scene = sim::load_scenario(path);
   if (!scene) {
     std::fprintf(stderr, "bench_sim: %s\n", scene.error().c_str());

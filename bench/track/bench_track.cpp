@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "pomnet/options/options.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/metrics/csv.hpp"
 #include "pomnet/metrics/tracking.hpp"
@@ -194,13 +195,14 @@ double quantile(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   double seconds = 60;
   std::string write_dir;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--write" && i + 1 < argc) {
-      write_dir = argv[++i];
-    } else {
-      seconds = std::atof(argv[i]);
-    }
+  {
+    CLI::App app{"Times the online tracker per set on simulated walkers (10 and 30 people).", "bench_track"};
+    options::setup(app, "[SECONDS] [--write DIR]");
+    options::add_seconds(app, "seconds", seconds, "seconds of walking (25 sets/s; at least 50 sets)", 0, 1e6)
+        ->option_text("SECONDS");
+    app.add_option("--write", write_dir, "also write the truth and tracks CSVs there (default: not)")
+        ->option_text("DIR");
+    if (const auto code = options::parse(app, argc, argv)) return *code;
   }
   const int sets = std::max(50, static_cast<int>(seconds * 25));
   std::printf("bench_track: %d sets (25/s), CPU time per Tracker::update (thread clock)\n", sets);

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "pomnet/options/options.hpp"
 #include "pomnet/clock.hpp"
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/edge_uwb/dds_sink.hpp"
@@ -166,11 +167,16 @@ RunResult run(int readings, double rate, int tags) {
 int main(int argc, char** argv) {
   int readings = 200000, tags = 10;
   double paced = 2000;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--readings") readings = std::atoi(argv[i + 1]);
-    else if (a == "--paced-rate") paced = std::atof(argv[i + 1]);
-    else if (a == "--tags") tags = std::max(1, std::atoi(argv[i + 1]));
+  {
+    namespace options = pomnet::options;
+    CLI::App app{"Times the UWB gateway: UDP loopback -> validate -> DDS publish.", "bench_uwb"};
+    options::setup(app, "[options]");
+    app.add_option("--readings", readings, "readings sent flat out")->option_text("N")->check(options::whole(1, 100000000));
+    app.add_option("--paced-rate", paced, "readings per second of the paced run")
+        ->option_text("R")
+        ->check(options::positive());
+    app.add_option("--tags", tags, "tags")->option_text("N")->check(options::whole(1, 100000));
+    if (const auto code = options::parse(app, argc, argv)) return *code;
   }
   using pomnet::edge_uwb::pct;
   std::printf("bench_uwb: gateway on CPU 0 (UDP loopback -> validate -> DDS publish, loopback profile,\n"

@@ -79,13 +79,14 @@ int run_app(const AppOptions& options) {
   const std::string room_id = room->id();
   const std::string node = options.node_name.empty() ? "edge-camera/" + room_id + "/" + options.camera_id
                                                      : options.node_name;
+  // Handlers first: a SIGTERM after the line below is a clean stop (tests wait for it).
+  dds::ShutdownSignal& signal = dds::ShutdownSignal::install();
   spdlog::info("{}: {} -> room {} camera {}, image {}x{}, view {}x{}, front end {}, {} at {} size, {:.3g} fps",
                node, source->describe(), room_id, options.camera_id, camera->image_width(), camera->image_height(),
                camera->view_width(), camera->view_height(), to_string(options.pipeline.front_end),
                to_string(options.pipeline.subtractor),
                to_string(options.pipeline.processing_size), source->fps());
 
-  dds::ShutdownSignal& signal = dds::ShutdownSignal::install();
   RunStats stats(clock);
   dds::StatusRegistry registry;
   RegistryBridge bridge(registry);

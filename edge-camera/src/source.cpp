@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+
+#include "pomnet/edge_camera/frame_time.hpp"
 
 namespace pomnet::edge_camera {
 namespace {
@@ -204,7 +207,7 @@ class CaptureSource final : public FrameSource {
     failures_ = 0;
     frame.index = next_++;
     frame.capture_time_ns = spec_.live()
-                                ? clock_.now_ns()
+                                ? live_capture_time()
                                 : ImageSequenceSource::capture_time(options_.start_time_ns, fps_, frame.index);
     if (!capture_.retrieve(frame.image) || frame.image.empty() || frame.image.depth() != CV_8U) {
       return ReadStatus::kCorrupt;
@@ -215,8 +218,11 @@ class CaptureSource final : public FrameSource {
   double fps() const override { return fps_; }
   std::string describe() const override {
     switch (spec_.kind) {
-      case SourceKind::kDevice: return "device " + in_quotes(spec_.location);
-      case SourceKind::kNetworkStream: return "stream " + in_quotes(spec_.location);
+      case SourceKind::kDevice:
+        return "device " + in_quotes(spec_.location) + " (capture times: its buffer timestamps, else the host clock)";
+      case SourceKind::kNetworkStream:
+        return "stream " + in_quotes(spec_.location) +
+               " (capture times: its frame timestamps mapped to the host clock, else the host clock)";
       default: return "video file " + in_quotes(spec_.location);
     }
   }
@@ -225,7 +231,20 @@ class CaptureSource final : public FrameSource {
   SourceSpec spec_;
   SourceOptions options_;
   Clock& clock_;
+  // Right after grab(): the frame's own timestamp where the source has one
+  // (frame_time.hpp), else the host clock now.
+  TimeNs live_capture_time() {
+    const TimeNs now = clock_.now_ns();
+    const double own_ms = capture_.get(cv::CAP_PROP_POS_MSEC);
+    if (spec_.kind == SourceKind::kNetworkStream) return stream_time_.map(own_ms, now);
+    const TimeNs monotonic_now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::steady_clock::now().time_since_epoch())
+                                     .count();
+    return monotonic_ms_to_utc(own_ms, monotonic_now, now).value_or(now);
+  }
+
   cv::VideoCapture capture_;
+  StreamTimeMapper stream_time_;
   double fps_ = 25;
   long long frame_count_ = -1;
   std::uint64_t next_ = 0;

@@ -271,8 +271,7 @@ Status Gateway::run_tcp(int stop_fd) {
       connects_.inc();
       registry_.set_state("connected");
       backoff = options_.reconnect_min_ms;
-      std::string pending;
-      bool discarding = false;  // inside an oversize line, until its newline
+      LineFramer framer(kMaxLine);
       char buf[8192];
       pollfd fds[2] = {{sock.get(), POLLIN, 0}, {stop_fd, POLLIN, 0}};
       bool open_conn = true;
@@ -285,22 +284,13 @@ Status Gateway::run_tcp(int stop_fd) {
             open_conn = false;
           } else if (n > 0) {
             const std::int64_t arrival = steady_ns();
-            std::string_view data(buf, static_cast<std::size_t>(n));
-            while (!data.empty()) {
-              const auto nl = data.find('\n');
-              const std::string_view part = data.substr(0, nl);
-              if (!discarding) pending.append(part);
-              if (pending.size() > kMaxLine) {
-                pending.clear();
-                if (!discarding) oversize_.inc(), handle(Parsed::dropped(DropReason::kMalformedLine), arrival);
-                discarding = true;
-              }
-              if (nl == std::string_view::npos) break;
-              if (!discarding) handle_line(pending, options_.line, arrival);
-              pending.clear();
-              discarding = false;
-              data.remove_prefix(nl + 1);
-            }
+            framer.feed(
+                std::string_view(buf, static_cast<std::size_t>(n)),
+                [&](std::string_view line) { handle_line(line, options_.line, arrival); },
+                [&] {
+                  oversize_.inc();
+                  handle(Parsed::dropped(DropReason::kMalformedLine), arrival);
+                });
           }
         }
         maybe_tick();

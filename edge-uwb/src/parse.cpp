@@ -159,6 +159,28 @@ Parsed parse_line(std::string_view line, const LineOptions& options) {
   return r;
 }
 
+void LineFramer::feed(std::string_view data, const std::function<void(std::string_view)>& on_line,
+                      const std::function<void()>& on_oversize) {
+  while (!data.empty()) {
+    const auto nl = data.find('\n');
+    const std::string_view part = data.substr(0, nl);
+    if (!discarding_) {
+      if (part.size() > max_line_ - pending_.size()) {
+        pending_.clear();
+        discarding_ = true;
+        on_oversize();
+      } else {
+        pending_.append(part);
+      }
+    }
+    if (nl == std::string_view::npos) return;
+    if (!discarding_) on_line(pending_);
+    pending_.clear();
+    discarding_ = false;
+    data.remove_prefix(nl + 1);
+  }
+}
+
 void encode_packet(const PacketFields& f, std::span<std::uint8_t, kPacketSize> out, ByteOrder o) {
   std::uint8_t* p = out.data();
   store(f.protocol, p + 0, o);

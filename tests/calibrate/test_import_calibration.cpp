@@ -172,6 +172,58 @@ TEST_F(ImportCalibration, CameraMatrixWithoutDistortionClearsIt) {
   EXPECT_EQ(room->cameras(0).intrinsics().fx(), cam_.K(0, 0));
 }
 
+// Found by the fuzzer (tests/calibrate/fuzz_calibration.cpp): OpenCV
+// allocates an opencv-matrix's rows x cols before reading its data, so a
+// 200-byte file claiming 100000 x 100000 asked for 80 GB. Now refused first.
+TEST_F(ImportCalibration, MatrixClaimingMoreElementsThanItsDataIsRefused) {
+  const auto path = dir_ / "huge.yml";
+  write_file(
+      path,
+      "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   rows: 100000\n   cols: 100000\n   dt: d\n"
+      "   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n");
+  auto r = import({"--calibration", path.string(), "--room", room_.string(), "--camera", "cam"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(r.err,
+             "huge.yml: camera_matrix: an OpenCV matrix whose rows x cols does not match its data");
+}
+
+// Found by the fuzzer: a mangled YAML file (kept in the fuzz corpus) on which
+// OpenCV's parser throws std::length_error, which ended the process.
+TEST_F(ImportCalibration, FileOnWhichOpenCvThrowsAStandardExceptionIsAnError) {
+  const std::string path =
+      POMNET_SOURCE_DIR "/tests/calibrate/corpus/regression-opencv-length-error.yml";
+  auto r = import({"--calibration", path, "--room", room_.string(), "--camera", "cam"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(r.err, "regression-opencv-length-error.yml: not a calibration file OpenCV can read");
+}
+
+// Found by the fuzzer: "<?xml c=" and NUL bytes made OpenCV's XML parser
+// dereference null (a crash of pomnet import); a NUL byte is refused first.
+TEST_F(ImportCalibration, FileWithANulByteNeverReachesOpenCv) {
+  const std::string path =
+      POMNET_SOURCE_DIR "/tests/calibrate/corpus/regression-opencv-xml-nul.xml";
+  auto r = import({"--calibration", path, "--room", room_.string(), "--camera", "cam"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(
+      r.err,
+      "regression-opencv-xml-nul.xml: not a calibration file OpenCV can read (YAML, XML or JSON): "
+      "a NUL byte at byte 8");
+}
+
+// Found by the fuzzer: an XML attribute without a quoted value makes OpenCV
+// 4.6's XML parser dereference null. The file is parsed in a child process
+// first: its crash becomes an error naming the file.
+TEST_F(ImportCalibration, FileThatCrashesOpenCvsParserIsAnError) {
+  const std::string path =
+      POMNET_SOURCE_DIR "/tests/calibrate/corpus/regression-opencv-xml-attribute.xml";
+  auto r = import({"--calibration", path, "--room", room_.string(), "--camera", "cam"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_HAS(
+      r.err,
+      "regression-opencv-xml-attribute.xml: not a calibration file OpenCV can read (YAML, XML or "
+      "JSON): its parser crashed on it (signal 11)");
+}
+
 TEST_F(ImportCalibration, Errors) {
   const auto path = dir_ / "bad.json";
   write_file(path, "{ \"K\": [1, 2, 3], \"D\": [0, 0, 0, 0, 0] }\n");

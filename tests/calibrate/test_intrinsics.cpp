@@ -292,7 +292,7 @@ TEST(Intrinsics, Errors) {
   r = calibrate({"intrinsics", "--board", "9", "--square", "0.025", "--room", room.string(),
                  "--camera", "cam", blank.string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_HAS(r.err, "--board needs COLSxROWS");
+  EXPECT_HAS(r.err, "--board: needs COLSxROWS");
   r = calibrate(
       {"intrinsics", "--board", "9x6", "--room", room.string(), "--camera", "cam", blank.string()});
   EXPECT_EQ(r.code, 2);

@@ -266,18 +266,28 @@ TEST(Profile, MissingFileIsAClearError) {
 }
 
 TEST(Options, ParsesDdsOptions) {
-  const char* args[] = {"x", "--domain", "7", "--profile", "f.xml", "--profile-name", "p", "--other", "--domain", "300"};
-  char** argv = const_cast<char**>(args);
   ParticipantOptions o;
-  EXPECT_EQ(parse_participant_option(10, argv, 1, o), 2);
-  EXPECT_EQ(parse_participant_option(10, argv, 3, o), 2);
-  EXPECT_EQ(parse_participant_option(10, argv, 5, o), 2);
-  EXPECT_EQ(parse_participant_option(10, argv, 7, o), 0);
-  EXPECT_THROW(parse_participant_option(10, argv, 8, o), std::invalid_argument);
-  EXPECT_THROW(parse_participant_option(2, argv, 1, o), std::invalid_argument);
+  CLI::App app{"", "x"};
+  options::setup(app);
+  add_participant_options(app, o);
+  const char* args[] = {"x", "--domain", "7", "--profile", "f.xml", "--profile-name", "p"};
+  ASSERT_EQ(options::try_parse(app, 7, args).kind, options::Outcome::Kind::kGoOn);
   EXPECT_EQ(o.domain_id, 7);
   EXPECT_EQ(o.profile_file, "f.xml");
   EXPECT_EQ(o.profile_name, "p");
+  const std::string help = options::help(app);
+  for (const char* opt : {"--domain N", "--profile FILE", "--profile-name NAME", "(default 0)"})
+    EXPECT_NE(help.find(opt), std::string::npos) << opt << "\n" << help;
+
+  ParticipantOptions bad;
+  CLI::App app2{"", "x"};
+  options::setup(app2);
+  add_participant_options(app2, bad);
+  const char* too_big[] = {"x", "--domain", "300"};
+  const auto outcome = options::try_parse(app2, 3, too_big);
+  EXPECT_EQ(outcome.kind, options::Outcome::Kind::kError);
+  EXPECT_EQ(outcome.exit_code(), 2);
+  EXPECT_NE(outcome.text.find("--domain"), std::string::npos) << outcome.text;
 }
 
 // A throwing callback is caught on the listener thread and counted; the

@@ -11,13 +11,14 @@
 
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/participant.hpp"
+#include "../support/test_domain.hpp"
 
 namespace pomnet::dds::test {
 
 inline std::string loopback_profile() { return POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml"; }
 
-// 100..199: away from domain 0 where a developer's own processes run.
-inline int test_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+// Leased for this process (tests/support/test_domain.hpp).
+inline int test_domain() { return pomnet::test::unique_domain(); }
 
 inline ParticipantOptions loopback_options(const std::string& name) {
   ParticipantOptions o;

@@ -23,11 +23,11 @@ add_dependencies(test_deploy_cyclone pomnet-fusion-server)
 # Stands in for a room's edge processes (silhouettes of every camera, tag 7).
 add_executable(deploy_room_publisher room_publisher.cpp)
 target_link_libraries(deploy_room_publisher PRIVATE pomnet::dds pomnet::idl pomnet::config pomnet::geometry
-  pomnet::rle pomnet::edge_uwb_parse pomnet_record_common pomnet_warnings)
+  pomnet::rle pomnet::edge_uwb_parse pomnet::options pomnet_warnings)
 
 # The Detections sink of the multi-host test (one line per sample, arrival time).
 add_executable(deploy_detections_sink detections_sink.cpp)
-target_link_libraries(deploy_detections_sink PRIVATE pomnet::dds pomnet::idl pomnet_record_common pomnet_warnings)
+target_link_libraries(deploy_detections_sink PRIVATE pomnet::dds pomnet::idl pomnet::options pomnet_warnings)
 
 # Network namespaces as hosts (needs root; skips otherwise).
 pomnet_test(NAME test_deploy_netns SOURCES netns_test.cpp DEPS pomnet::core)
@@ -69,3 +69,13 @@ add_test(NAME DeployInstall.DiscoveryServerUnitStopsCleanly
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/discovery_server_stop.sh
           ${CMAKE_SOURCE_DIR}/deploy/systemd/pomnet-discovery-server@.service.in 12811)
 set_tests_properties(DeployInstall.DiscoveryServerUnitStopsCleanly PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+# A camera box with a skewed clock (faketime): doctor's offset, the server's
+# clock watch, and --clock-correction estimate against an unskewed run.
+pomnet_test(NAME test_deploy_clock_skew SOURCES clock_skew_test.cpp DEPS pomnet::dds pomnet::idl)
+target_compile_definitions(test_deploy_clock_skew PRIVATE
+  POMNET_DEPLOY_TEST_DDS
+  POMNET_TOOL="$<TARGET_FILE:pomnet>"
+  POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>"
+  POMNET_ROOM_PUBLISHER="$<TARGET_FILE:deploy_room_publisher>")
+add_dependencies(test_deploy_clock_skew pomnet pomnet-fusion-server deploy_room_publisher)

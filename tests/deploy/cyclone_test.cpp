@@ -33,6 +33,7 @@
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
 #include "../support/ideal_mask.hpp"
+#include "../support/test_domain.hpp"
 
 namespace pomnet {
 namespace {
@@ -90,7 +91,7 @@ TEST(CycloneInterop, CyclonePeerReceivesDetectionsAndFeedsUwbToTheFusionServer) 
   auto loaded = config::load_room(kRoomFile);
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   const config::Room room = *loaded;
-  const int domain = 72 + static_cast<int>(::getpid() % 28);
+  const int domain = pomnet::test::unique_domain();
   const std::string server_log = (dir / "server.log").string(), peer_log = (dir / "peer.log").string();
   ChildProcess server(deploy_test::fusion_server_args({kRoomFile}, kLoopbackProfile, domain), server_log);
   ASSERT_TRUE(server.started());

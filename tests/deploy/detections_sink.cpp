@@ -15,7 +15,8 @@
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/dds/shutdown.hpp"
-#include "pomnet/record/option_parser.hpp"
+#include "pomnet/dds/participant_options.hpp"
+#include "pomnet/options/options.hpp"
 
 namespace pomnet {
 namespace {
@@ -25,17 +26,13 @@ int run(int argc, char** argv) {
   double seconds = 10;
   dds::ParticipantOptions dds_options;
   dds_options.name = "deploy-detections-sink";
-  try {
-    record::OptionParser parser("deploy_detections_sink", "--room ID [options]",
-                                "Prints one line per Detections sample of a room as it arrives.");
-    parser.text("--room", "ID", "the room", room)
-        .number("--seconds", "S", "how long to listen (default 10)", seconds)
-        .participant(dds_options);
-    if (!parser.parse(argc, argv)) return 0;
-    if (room.empty()) throw std::invalid_argument("--room is required");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "deploy_detections_sink: %s\n", e.what());
-    return 2;
+  {
+    CLI::App app{"Prints one line per Detections sample of a room as it arrives.", "deploy_detections_sink"};
+    options::setup(app, "--room ID [options]");
+    app.add_option("--room", room, "the room")->option_text("ID")->required();
+    options::add_seconds(app, "--seconds", seconds, "how long to listen", 1e-9, 1e9);
+    dds::add_participant_options(app, dds_options);
+    if (const auto code = options::parse(app, argc, argv)) return *code;
   }
   try {
     dds::Participant participant(dds_options);

@@ -29,6 +29,8 @@
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
 #include "../support/ideal_mask.hpp"
+#include "../support/test_domain.hpp"
+#include "../support/wait.hpp"
 
 namespace pomnet {
 namespace {
@@ -38,8 +40,8 @@ using deploy_test::kLoopbackProfile;
 using deploy_test::temp_path;
 const std::string& kRoomFile = deploy_test::kTestRoomFile;
 
-// 200..231: away from the tests/dds domains, since the doctor watches every room.
-int doctor_domain() { return 200 + static_cast<int>(::getpid() % 32); }
+// A domain of this process alone, since the doctor watches every room on it.
+int doctor_domain() { return pomnet::test::unique_domain(); }
 
 TEST(Doctor, ReportsNodesRatesAndMissingCamerasOfARoom) {
   auto loaded = config::load_room(kRoomFile);
@@ -187,6 +189,42 @@ TEST(Doctor, ReportsEachNodesClockOffsetAndWarnsAboutSkewedOnes) {
   EXPECT_EQ(server.stop(3s).value_or(-1), 0) << server.log();
   std::filesystem::remove(server_log);
   std::filesystem::remove(doctor_log);
+}
+
+// Under the discovery-server profile a plain client hears only of the topics
+// it matches; doctor joins as a super client, so it lists every topic a node
+// writes (the fusion server's pomnet/occupancy and pomnet/tracks too, which
+// doctor does not read).
+TEST(Doctor, ListsEveryTopicOfANodeUnderADiscoveryServer) {
+  const std::string server_exe = "/usr/bin/fast-discovery-server";
+  if (!std::filesystem::exists(server_exe)) GTEST_SKIP() << server_exe << " not installed (Debian package fastdds-tools)";
+  const int port = pomnet::test::unique_port_pair();
+  const int domain = doctor_domain();
+  const std::string profile = deploy_test::write_temp(
+      "doctor-ds.xml",
+      deploy_test::profile_for_this_host(POMNET_SOURCE_DIR "/deploy/profiles/lan-discovery-server-client.xml", port));
+  ChildProcess primary({server_exe, "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)},
+                       temp_path("doctor-ds0.log"));
+  ChildProcess backup({server_exe, "-i", "1", "-l", "127.0.0.1", "-p", std::to_string(port + 1)},
+                      temp_path("doctor-ds1.log"));
+  ChildProcess server(deploy_test::fusion_server_args({kRoomFile}, profile, domain), temp_path("doctor-ds-fusion.log"));
+  ASSERT_TRUE(primary.started() && backup.started() && server.started());
+  std::string out;
+  // Discovery through the servers takes a few announcements: look again
+  // until the node is seen (at most 5 tries of 3 s).
+  const bool listed = pomnet::test::wait_until(
+      [&] {
+        ChildProcess doctor(deploy_test::doctor_args(3, {}, profile, domain, {"--participants"}),
+                            temp_path("doctor-ds.log"));
+        doctor.wait_for_exit(30s);
+        out = doctor.log();
+        return out.find("writes pomnet/occupancy") != std::string::npos;
+      },
+      20s, 0ms);
+  EXPECT_TRUE(listed) << out << "\nfusion server:\n" << server.log();
+  EXPECT_NE(out.find("writes pomnet/tracks"), std::string::npos) << out;
+  EXPECT_NE(out.find("writes pomnet/detections"), std::string::npos) << out;
+  EXPECT_EQ(server.stop(3s).value_or(-1), 0) << server.log();
 }
 
 TEST(Doctor, BadArgumentsAreOneClearLine) {

@@ -12,6 +12,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <tuple>
+#include <utility>
 #include <regex>
 #include <string>
 #include <thread>
@@ -19,6 +22,7 @@
 
 #include "deploy_test_util.hpp"
 #include "pomnet/child_process.hpp"
+#include "../support/test_domain.hpp"
 
 namespace pomnet {
 namespace {
@@ -29,7 +33,7 @@ using deploy_test::kTestRoomFile;
 using deploy_test::temp_path;
 
 TEST(RoomIsolation, TwoRoomsOnOneDomainNeverMixAndAddingOneTouchesNothingElse) {
-  const int domain = 40 + static_cast<int>(::getpid() % 30);
+  const int domain = pomnet::test::unique_domain();
   const std::string other_text = std::regex_replace(deploy_test::read_text(kTestRoomFile),
                                                     std::regex(R"(id: "test-room")"), R"(id: "other-room")");
   ASSERT_NE(other_text.find(R"(id: "other-room")"), std::string::npos);
@@ -43,7 +47,7 @@ TEST(RoomIsolation, TwoRoomsOnOneDomainNeverMixAndAddingOneTouchesNothingElse) {
       temp_path("iso-edge1.log"));
   dds::Participant participant(deploy_test::test_participant(domain));
   deploy_test::DetectionsLog in1(participant, "test-room"), in2(participant, "other-room");
-  std::this_thread::sleep_for(2s);
+  ASSERT_TRUE(in1.wait_for(1, 30s)) << "room 1 never published\n" << server1.log();
 
   // Room 2 added: its room file, its server, its edge. Nothing else changes.
   ChildProcess server2(deploy_test::fusion_server_args({other_room}, kLoopbackProfile, domain),
@@ -51,11 +55,18 @@ TEST(RoomIsolation, TwoRoomsOnOneDomainNeverMixAndAddingOneTouchesNothingElse) {
   ChildProcess edge2(
       deploy_test::room_publisher_args(other_room, 8, kLoopbackProfile, domain, {"--x", "3.0", "--y", "3.0"}),
       temp_path("iso-edge2.log"));
-  std::this_thread::sleep_for(3s);
+  ASSERT_TRUE(in2.wait_for(1, 30s)) << "room 2 never published\n" << server2.log();
+  // A new participant discovers the others in a few announcements; on a
+  // loaded machine the first look may miss a node, so allow a second one.
   const std::string doctor_log = temp_path("iso-doctor.log");
-  ChildProcess doctor(deploy_test::doctor_args(2, {kTestRoomFile, other_room}, kLoopbackProfile, domain),
-                      doctor_log);
-  const auto doctor_code = doctor.wait_for_exit(20s);
+  auto look = [&] {
+    auto d = std::make_unique<ChildProcess>(
+        deploy_test::doctor_args(2, {kTestRoomFile, other_room}, kLoopbackProfile, domain), doctor_log);
+    return std::make_pair(d->wait_for_exit(20s), std::move(d));
+  };
+  auto [doctor_code, doctor_process] = look();
+  if (doctor_code != 0) std::tie(doctor_code, doctor_process) = look();
+  ChildProcess& doctor = *doctor_process;
   edge2.wait_for_exit(15s);
   edge1.wait_for_exit(15s);
 

@@ -28,6 +28,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <memory>
 #include <tuple>
 #include <utility>
@@ -38,6 +39,7 @@
 
 #include "deploy_test_util.hpp"
 #include "pomnet/child_process.hpp"
+#include "../support/wait.hpp"
 
 namespace pomnet {
 namespace {
@@ -189,6 +191,14 @@ TEST_P(NetnsLan, RoomAcrossHostsSurvivesALinkCutAndAPrimaryKill) {
            "\nuwb:\n" + gateway.log() + "\ncam-a:\n" + cam_a->log();
   };
 
+  // Whether the sink's newest set used `camera`; nullopt before any set.
+  auto last_set_has_camera = [&](const std::string& camera) -> std::optional<bool> {
+    const auto sets = deploy_test::parse_sink_log(sink.log());
+    if (sets.empty()) return std::nullopt;
+    const std::string cams = "," + sets.back().cameras + ",";
+    return cams.find("," + camera + ",") != std::string::npos;
+  };
+
   auto doctor = [&](const std::string& name) {
     ChildProcess d(lan.in("sink", deploy_test::doctor_args(3, {room}, profile_path, domain)),
                    temp_path("netns-doctor-" + name + ".log"));
@@ -214,7 +224,8 @@ TEST_P(NetnsLan, RoomAcrossHostsSurvivesALinkCutAndAPrimaryKill) {
 
   // Camera box a's link goes down: a is missing, the room goes on with b.
   ASSERT_TRUE(lan.link("cam-a", false));
-  std::this_thread::sleep_for(1s);
+  EXPECT_TRUE(pomnet::test::wait_until([&] { return last_set_has_camera("a") == false; }, 10s))
+      << "the room still fuses camera a after its link went down" << logs();
   const std::int64_t cut_ns = deploy_test::now_ns();
   std::tie(code, out) = doctor("cut");
   const std::int64_t cut_end_ns = deploy_test::now_ns();
@@ -225,7 +236,8 @@ TEST_P(NetnsLan, RoomAcrossHostsSurvivesALinkCutAndAPrimaryKill) {
 
   // Back up: the room recovers without restarting anything.
   ASSERT_TRUE(lan.link("cam-a", true));
-  std::this_thread::sleep_for(2s);
+  EXPECT_TRUE(pomnet::test::wait_until([&] { return last_set_has_camera("a") == true; }, 15s))
+      << "camera a never came back into the room's sets" << logs();
   std::tie(code, out) = doctor("restored");
   if (code != 0) std::tie(code, out) = doctor("restored-again");
   EXPECT_EQ(code, 0) << out;
@@ -240,7 +252,9 @@ TEST_P(NetnsLan, RoomAcrossHostsSurvivesALinkCutAndAPrimaryKill) {
   // The primary fusion server dies: the standby's sets reach the sink.
   const std::int64_t kill_ns = deploy_test::now_ns();
   primary->signal(SIGKILL);
-  std::this_thread::sleep_for(3s);
+  pomnet::test::wait_until(
+      [&] { return deploy_test::analyse_take_over(deploy_test::parse_sink_log(sink.log()), kill_ns).from_standby > 25; },
+      15s, 100ms);
   sink.stop(3s);
   const auto sets = deploy_test::parse_sink_log(sink.log());
   const auto t = deploy_test::analyse_take_over(sets, kill_ns);

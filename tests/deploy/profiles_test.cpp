@@ -20,6 +20,7 @@
 #include "pomnet/child_process.hpp"
 #include "pomnet/dds/qos.hpp"
 #include "pomnet/dds/topics.hpp"
+#include "../support/test_domain.hpp"
 
 namespace pomnet {
 namespace {
@@ -48,7 +49,7 @@ int dds_check(const std::string& profile, int domain, std::string& log, int time
 
 TEST(DeployProfiles, LanMulticastCarriesEveryTopic) {
   std::string log;
-  EXPECT_EQ(dds_check(kProfiles + "lan-multicast.xml", 161, log), 0) << log;
+  EXPECT_EQ(dds_check(kProfiles + "lan-multicast.xml", pomnet::test::unique_domain(), log), 0) << log;
   EXPECT_NE(log.find("OK, every sample arrived"), std::string::npos) << log;
 }
 
@@ -56,14 +57,14 @@ TEST(DeployProfiles, LanUnicastInitialPeersCarriesEveryTopic) {
   const std::string profile =
       write_temp("lan-unicast.xml", profile_for_this_host(kProfiles + "lan-unicast.xml"));
   std::string log;
-  EXPECT_EQ(dds_check(profile, 162, log), 0) << log;
+  EXPECT_EQ(dds_check(profile, pomnet::test::unique_domain(1), log), 0) << log;
   std::filesystem::remove(profile);
 }
 
 TEST(DeployProfiles, DiscoveryServerClientsWithPrimaryAndBackup) {
   if (!std::filesystem::exists(kDiscoveryServer))
     GTEST_SKIP() << kDiscoveryServer << " not installed (Debian package fastdds-tools)";
-  const int port = 21811 + static_cast<int>(::getpid() % 500) * 2;
+  const int port = pomnet::test::unique_port_pair();
   const std::string profile =
       write_temp("lan-ds.xml", profile_for_this_host(kProfiles + "lan-discovery-server-client.xml", port));
   const std::string log0 = temp_path("ds0.log"), log1 = temp_path("ds1.log");
@@ -73,16 +74,16 @@ TEST(DeployProfiles, DiscoveryServerClientsWithPrimaryAndBackup) {
   ASSERT_TRUE(primary->started() && backup.started());
 
   std::string log;
-  EXPECT_EQ(dds_check(profile, 163, log), 0) << log << "\nprimary:\n" << primary->log();
+  EXPECT_EQ(dds_check(profile, pomnet::test::unique_domain(2), log), 0) << log << "\nprimary:\n" << primary->log();
 
   // The primary dies: discovery goes on through the backup.
   primary->stop(2s);
   primary.reset();
-  EXPECT_EQ(dds_check(profile, 163, log), 0) << log << "\nbackup:\n" << backup.log();
+  EXPECT_EQ(dds_check(profile, pomnet::test::unique_domain(2), log), 0) << log << "\nbackup:\n" << backup.log();
 
   // No server at all: nothing is discovered, so the check can fail.
   backup.stop(2s);
-  EXPECT_NE(dds_check(profile, 163, log, 3), 0) << log;
+  EXPECT_NE(dds_check(profile, pomnet::test::unique_domain(2), log, 3), 0) << log;
   std::filesystem::remove(profile);
   std::filesystem::remove(log0);
   std::filesystem::remove(log1);

@@ -2,9 +2,14 @@
 // deployment tests. Publishes, for S seconds, a Silhouette of one person at
 // (x, y) for every camera of the room at 25 fps and a UwbReading of tag 7
 // there at 5 Hz, in the room's partition, with a NodeStatus heartbeat.
-//   deploy_room_publisher --room FILE --seconds S [--x X --y Y] [--cameras a,b|none]
-//                         [--uwb dds|none|udp://ADDR:PORT] [--node NAME] [DDS options]
+//   deploy_room_publisher --room FILE --seconds S [--x X --y Y] [--walk R] [--cameras a,b|none]
+//                         [--uwb dds|none|udp://ADDR:PORT] [--node NAME] [--scene-offset S] [DDS options]
 // --cameras: only these cameras (one camera box); none: UWB only.
+// --walk R: the person walks a circle of radius R around (x, y), one turn in
+//   8 s of UTC time, so that several publishers agree where she is.
+// --scene-offset S: for a run under faketime shifted by S: the person is drawn
+//   where she is at the true time (local clock - S) while capture times keep
+//   the local clock, as a camera box with a skewed clock would stamp them.
 // --uwb udp://ADDR:PORT: the readings go as 40-byte location packets to a
 //   pomnet-edge-uwb listening there (the UWB gateway box) instead of DDS.
 #include <arpa/inet.h>
@@ -15,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -34,7 +40,8 @@
 #include "pomnet/dds/status_reporter.hpp"
 #include "pomnet/edge_uwb/parse.hpp"
 #include "pomnet/geometry.hpp"
-#include "pomnet/record/option_parser.hpp"
+#include "pomnet/dds/participant_options.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/rle.hpp"
 #include "../support/ideal_mask.hpp"
 
@@ -43,30 +50,38 @@ namespace {
 
 int run(int argc, char** argv) {
   std::string room_file;
-  double seconds = 5, x = 1.6, y = 2.4;
+  double seconds = 5, x = 1.6, y = 2.4, walk = 0, scene_offset = 0;
   std::vector<std::string> cameras;
   std::string uwb_mode = "dds", node;
   dds::ParticipantOptions dds_options;
   dds_options.name = "deploy-room-publisher";
-  try {
-    record::OptionParser parser("deploy_room_publisher", "--room FILE [options]",
-                                "Stands in for a room's edge processes in the deployment tests.");
-    parser.text("--room", "FILE", "the room description", room_file)
-        .number("--seconds", "S", "how long to publish (default 5)", seconds)
-        .number("--x", "X", "the person's position in the room, metres (default 1.6)", x,
-                record::OptionParser::kNonNegative)
-        .number("--y", "Y", "(default 2.4)", y, record::OptionParser::kNonNegative)
-        .list("--cameras", "A,B", "only these cameras (one camera box); none: UWB only", cameras)
-        .text("--uwb", "dds|none|udp://ADDR:PORT", "where the UWB readings go (default dds)", uwb_mode)
-        .text("--node", "NAME", "the heartbeat's node name", node)
-        .participant(dds_options);
-    if (!parser.parse(argc, argv)) return 0;
-    if (room_file.empty()) throw std::invalid_argument("--room is required");
-    if (uwb_mode != "dds" && uwb_mode != "none" && uwb_mode.rfind("udp://", 0) != 0)
-      throw std::invalid_argument("--uwb takes dds, none or udp://ADDR:PORT, not '" + uwb_mode + "'");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "deploy_room_publisher: %s\n", e.what());
-    return 2;
+  {
+    CLI::App app{"Stands in for a room's edge processes in the deployment tests.", "deploy_room_publisher"};
+    options::setup(app, "--room FILE [options]");
+    app.add_option("--room", room_file, "the room description")->option_text("FILE")->required();
+    options::add_seconds(app, "--seconds", seconds, "how long to publish", 1e-9, 1e9);
+    app.add_option("--x", x, "the person's position in the room, metres")->option_text("X")->check(options::non_negative());
+    app.add_option("--y", y, "the person's position in the room, metres")->option_text("Y")->check(options::non_negative());
+    app.add_option("--walk", walk, "walk a circle of this radius around (x, y), one turn in 8 s")
+        ->option_text("R")
+        ->check(options::non_negative());
+    app.add_option("--scene-offset", scene_offset, "draw the person at the local clock minus S seconds (faketime runs)")
+        ->option_text("S");
+    options::add_list(app, "--cameras", "A,B", cameras, "only these cameras (one camera box); none: UWB only");
+    app.add_option("--uwb", uwb_mode, "where the UWB readings go")
+        ->option_text("dds|none|udp://ADDR:PORT")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+              if (v == "dds" || v == "none") return {};
+              std::string where = v.rfind("udp://", 0) == 0 ? v.substr(6) : std::string();
+              if (where.empty() || !options::host_port()(where).empty())
+                return "takes dds, none or udp://ADDR:PORT, not '" + v + "'";
+              return {};
+            },
+            ""));
+    app.add_option("--node", node, "the heartbeat's node name")->option_text("NAME");
+    dds::add_participant_options(app, dds_options);
+    if (const auto code = options::parse(app, argc, argv)) return *code;
   }
   auto loaded = config::load_room(room_file);
   if (!loaded.ok()) {
@@ -75,9 +90,17 @@ int run(int argc, char** argv) {
   }
   const config::Room room = *loaded;
   struct Cam {
+    int index;
     std::string id;
     int w, h;
     std::vector<std::uint8_t> mask;
+  };
+  // Where the person is at local time t.
+  auto position = [&](TimeNs t) -> Eigen::Vector2d {
+    if (walk <= 0) return {x, y};
+    const double scene_s = static_cast<double>(t) / 1e9 - scene_offset;
+    const double angle = 2 * 3.14159265358979 * std::fmod(scene_s, 8.0) / 8.0;
+    return {x + walk * std::cos(angle), y + walk * std::sin(angle)};
   };
   std::vector<Cam> cams;
   for (int c = 0; c < room.cameras_size(); ++c) {
@@ -86,7 +109,7 @@ int run(int argc, char** argv) {
       continue;
     const int w = static_cast<int>(room.cameras(c).view_width());
     const int h = static_cast<int>(room.cameras(c).view_height());
-    cams.push_back({room.cameras(c).id(), w, h, testing::ideal_mask_rle(room, c, {{x, y}})});
+    cams.push_back({c, room.cameras(c).id(), w, h, testing::ideal_mask_rle(room, c, {{x, y}})});
   }
 
   // The UWB gateway's input: DIMENSION4-style packets over UDP.
@@ -124,7 +147,9 @@ int run(int argc, char** argv) {
   auto next = std::chrono::steady_clock::now();
   for (std::uint64_t f = 0; std::chrono::steady_clock::now() < end && !stop.stop_requested(); ++f) {
     const TimeNs t = SystemClock::instance().now_ns();
-    for (const auto& c : cams) {
+    const Eigen::Vector2d at = position(t);
+    for (auto& c : cams) {
+      if (walk > 0) c.mask = testing::ideal_mask_rle(room, c.index, {at});
       pomnet::Silhouette s;
       s.room(room.id());
       s.camera(c.id);
@@ -140,8 +165,8 @@ int run(int argc, char** argv) {
     if (f % 5 == 0 && udp >= 0) {
       edge_uwb::PacketFields p;
       p.tag = 7;
-      p.x = static_cast<float>(x);
-      p.y = static_cast<float>(y);
+      p.x = static_cast<float>(at.x());
+      p.y = static_cast<float>(at.y());
       p.z = 1.0f;
       p.variance = 0.04f;
       p.time = t;
@@ -154,8 +179,8 @@ int run(int argc, char** argv) {
       r.tag("7");
       r.schema_version(1);
       r.capture_time_ns(t);
-      r.x(x);
-      r.y(y);
+      r.x(at.x());
+      r.y(at.y());
       r.z(1.0);
       r.sigma(0.2);
       uwb.write(r);

@@ -28,6 +28,7 @@
 #include "pomnet/child_process.hpp"
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/participant.hpp"
+#include "../support/test_domain.hpp"
 
 namespace pomnet {
 namespace {
@@ -61,7 +62,7 @@ class PublishedSets {
 };
 
 TEST(StandbyFusionServer, OnlyThePrimaryIsSeenAndTheStandbyTakesOverWithinALease) {
-  const int domain = 150 + static_cast<int>(::getpid() % 30);
+  const int domain = pomnet::test::unique_domain();
   ChildProcess primary(deploy_test::fusion_server_args({kTestRoomFile}, kLoopbackProfile, domain,
                                                        {"--ownership-strength", "200", "--node-name", "primary"}),
                        temp_path("standby-primary.log"));

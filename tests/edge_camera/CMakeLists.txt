@@ -1,7 +1,7 @@
 # edge-camera: the pure core (sources, pipeline, loop, stats, options) and
 # real footage (vtest.avi from opencv-doc; skipped when absent).
 pomnet_test(NAME edge_camera_test
-  SOURCES source_test.cpp pipeline_test.cpp background_test.cpp detector_test.cpp runner_test.cpp stats_test.cpp
+  SOURCES source_test.cpp frame_time_test.cpp pipeline_test.cpp background_test.cpp detector_test.cpp runner_test.cpp stats_test.cpp
     options_test.cpp vtest_test.cpp
   DEPS pomnet::edge_camera pomnet::rle opencv_imgproc opencv_imgcodecs opencv_videoio opencv_video)
 

@@ -82,6 +82,8 @@ TEST(Options, HelpDocumentsEveryOption) {
   auto o = parse({"--help"});
   ASSERT_TRUE(o.ok());
   EXPECT_TRUE(o->help);
+  const std::string help = help_text();
+  EXPECT_EQ(o->help_output, help);
   for (const char* opt : {"--room", "--camera", "--source", "--profile", "--profile-name", "--domain", "--node",
                           "--no-publish", "--start-time", "--fps", "--rate", "--reconnect-max", "--subtractor",
                           "--history", "--threshold", "--learning-rate", "--warmup", "--process-size", "--open",
@@ -92,7 +94,13 @@ TEST(Options, HelpDocumentsEveryOption) {
                           "--detect-scale", "--detect-every", "--box-margin", "--hog-threshold", "--dnn-model",
                           "--dnn-size", "--dnn-layout", "[1, N, 4+1+C]", "[1, 4+C, N]", "--dnn-threshold",
                           "--dnn-nms", "--dnn-class", "lighting_changes", "dropped_lighting_change"}) {
-    EXPECT_NE(std::string_view(kHelpText).find(opt), std::string_view::npos) << opt;
+    EXPECT_NE(help.find(opt), std::string::npos) << opt;
+  }
+  // Defaults come from the option table.
+  for (const char* with_default : {"(default 100)", "(default 25)", "(default mog2)", "(default bgsub)",
+                                   "(default 0.5,0.95)", "(default 640x640)", "(default auto)", "(default info)",
+                                   "(default 8)", "(default 60)"}) {
+    EXPECT_NE(help.find(with_default), std::string::npos) << with_default << "\n" << help;
   }
 }
 
@@ -105,8 +113,8 @@ TEST(Options, BadCommandLinesGiveOneLine) {
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--domain", "300"}, "--domain"},
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--subtractor", "gmg"}, "--subtractor"},
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--once", "0"}, "--once"},
-      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--bogus"}, "unknown option \"--bogus\""},
-      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--history"}, "missing value"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--bogus"}, "--bogus"},
+      {{"--room", "r", "--camera", "c", "--source", "x.avi", "--history"}, "--history needs a value"},
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--start-time", "yesterday"}, "--start-time"},
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--front-end", "yolo"}, "--front-end"},
       {{"--room", "r", "--camera", "c", "--source", "x.avi", "--front-end", "dnn"}, "--dnn-model"},

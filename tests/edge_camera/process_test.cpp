@@ -29,6 +29,8 @@
 #include "pomnet/edge_camera/options.hpp"
 #include "pomnet/rle_cv.hpp"
 #include "test_util.hpp"
+#include "../support/test_domain.hpp"
+#include "../support/wait.hpp"
 
 namespace pomnet::edge_camera {
 namespace {
@@ -119,7 +121,7 @@ std::string SimVideo::dir_, SimVideo::sim_log_;
 int SimVideo::sim_rc_ = -1;
 std::vector<TimeNs> SimVideo::times_;
 
-int test_domain() { return 120 + static_cast<int>(::getpid() % 100); }
+int test_domain(int index = 0) { return pomnet::test::unique_domain(index); }
 
 TEST_F(SimVideo, PublishedSilhouettesMatchTheIdealMasks) {
   dds::ParticipantOptions po;
@@ -153,7 +155,10 @@ TEST_F(SimVideo, PublishedSilhouettesMatchTheIdealMasks) {
   const int rc = run(args, &log);
   ASSERT_EQ(rc, 0) << log;  // the source ended: exit 0 after flushing
   ASSERT_TRUE(reader.wait_for_received(1, std::chrono::seconds(2)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  pomnet::test::wait_until_settled([&] {
+    std::lock_guard lock(mutex);
+    return received.size() + statuses.size();
+  });
 
   std::lock_guard lock(mutex);
   const std::size_t expected = times_.size() - warmup;
@@ -223,9 +228,12 @@ TEST_F(SimVideo, PublishedSilhouettesMatchTheIdealMasks) {
 TEST_F(SimVideo, SigtermStopsWithinASecond) {
   const std::string log = testing::temp_dir("sigterm") / "log.txt";
   Child c = spawn({EDGE_CAMERA_EXE, "--room", kRoom, "--camera", "cam1", "--source", dir_ + "/video/cam1.avi",
-                   "--profile", kProfile, "--domain", std::to_string(test_domain() + 1), "--rate", "0.5"},
+                   "--profile", kProfile, "--domain", std::to_string(test_domain(1)), "--rate", "0.5"},
                   log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Its start line comes after its signal handlers are in place.
+  ASSERT_TRUE(pomnet::test::wait_until([&] { return read_file(log).find(" -> room ") != std::string::npos; },
+                                       std::chrono::seconds(20)))
+      << read_file(log);
   ASSERT_EQ(::kill(c.pid, SIGTERM), 0);
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = wait_exit(c.pid, std::chrono::seconds(5));

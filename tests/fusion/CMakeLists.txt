@@ -17,3 +17,8 @@ add_dependencies(test_fusion_live pomnet pomnet-fusion-server pomnet-edge-camera
 # floor regions, raw-image masks offline), loaded from real files.
 pomnet_test(NAME test_real_room SOURCES real_room_test.cpp
   DEPS pomnet::fusion pomnet::fusion_offline pomnet::rle opencv_imgcodecs opencv_imgproc opencv_calib3d)
+
+# The fusion server's process in one process (options, configure, run on a
+# loopback domain, stop) and convert.cpp.
+pomnet_test(NAME test_fusion_app SOURCES fusion_app_test.cpp
+  DEPS pomnet::fusion_app pomnet::fusion_server pomnet::dds pomnet::idl pomnet::config pomnet::geometry pomnet::rle)

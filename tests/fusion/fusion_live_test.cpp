@@ -18,6 +18,8 @@
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/partition.hpp"
+#include "../support/test_domain.hpp"
+#include "../support/wait.hpp"
 
 namespace pomnet {
 namespace {
@@ -28,7 +30,7 @@ namespace fs = std::filesystem;
 const std::string kRoom = POMNET_SOURCE_DIR "/deploy/rooms/paper-room.textproto";
 const std::string kScenario = POMNET_SOURCE_DIR "/deploy/scenarios/paper.textproto";
 const std::string kProfile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
-constexpr int kDomain = 73;
+const int kDomain = pomnet::test::unique_domain();
 
 TEST(FusionLive, KillingAnEdgeCameraLeavesDetectionsFlowing) {
   const fs::path dir = fs::temp_directory_path() / ("pomnet-live-" + std::to_string(::getpid()));
@@ -73,7 +75,10 @@ TEST(FusionLive, KillingAnEdgeCameraLeavesDetectionsFlowing) {
   const TimeNs kill_time = SystemClock::instance().now_ns();
   cameras[1]->signal(SIGKILL);
   for (auto& c : cameras) c->wait_for_exit(20s);
-  std::this_thread::sleep_for(500ms);
+  pomnet::test::wait_until_settled([&] {
+    std::lock_guard lock(mutex);
+    return sets.size();
+  });
 
   std::size_t before = 0, after_with_three = 0;
   {

@@ -21,9 +21,12 @@
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/participant.hpp"
 #include "pomnet/dds/partition.hpp"
+#include "pomnet/exit_codes.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/rle.hpp"
 #include "../support/ideal_mask.hpp"
+#include "../support/test_domain.hpp"
+#include "../support/wait.hpp"
 
 namespace pomnet::fusion {
 namespace {
@@ -35,7 +38,7 @@ const std::string kProfile = POMNET_SOURCE_DIR "/deploy/profiles/loopback.xml";
 
 class FusionServerProcess : public ::testing::Test {
  protected:
-  static constexpr int kDomain = 71;
+  const int kDomain = pomnet::test::unique_domain();
 
   void SetUp() override {
     auto room = config::load_room(kRoomFile);
@@ -131,7 +134,7 @@ TEST_F(FusionServerProcess, PublishesTaggedDetectionsAndKeepsGoingWhenACameraVan
     if (b_up) publish_frame("b", 1, f, t - 3 * kNsPerMs, alice);
     std::this_thread::sleep_for(40ms);
   }
-  std::this_thread::sleep_for(500ms);
+  pomnet::test::wait_until_settled([&] { return received().size(); });
   const auto got = received();
   ASSERT_GE(got.size(), static_cast<std::size_t>(kFrames * 3 / 4)) << server_->log();
   EXPECT_GE(maps_received_.load(), kFrames * 3 / 4);
@@ -169,7 +172,7 @@ TEST(FusionServerArguments, BadRoomFileIsOneClearLine) {
   ChildProcess p({POMNET_FUSION_SERVER, "--room", "/nonexistent/room.textproto"}, log);
   const auto code = p.wait_for_exit(10s);
   ASSERT_TRUE(code.has_value());
-  EXPECT_EQ(*code, 1);
+  EXPECT_EQ(*code, kExitConfig);
   EXPECT_NE(p.log().find("/nonexistent/room.textproto"), std::string::npos) << p.log();
 }
 
@@ -194,7 +197,7 @@ TEST(FusionServerArguments, WholeNumbersOutsideTheirRangeAreUsageErrorsNamingThe
       const auto code = p.wait_for_exit(10s);
       ASSERT_TRUE(code.has_value());
       EXPECT_EQ(*code, 2) << option << " " << value;
-      EXPECT_NE(p.log().find(option + " needs a whole number"), std::string::npos) << p.log();
+      EXPECT_NE(p.log().find(option + ": needs a whole number"), std::string::npos) << p.log();
     }
   }
 }

@@ -254,6 +254,96 @@ TEST_F(RoomFusionTest, SetsArrivingTogetherLateAreAllSolved) {
   EXPECT_EQ(status_.counter_value("sets_skipped_behind"), 0u);
 }
 
+// Camera b's box runs 250 ms ahead: its frames claim captures 250 ms after
+// they happened. The room names it and counts its frames; with the
+// correction on, its frames join a's sets again once the offset is learnt.
+class SkewedCameraTest : public RoomFusionTest {
+ protected:
+  std::vector<SetResult> run(dds::StatusRegistry& status, align::ClockCorrection correction, RoomFusion** out) {
+    FusionOptions options;
+    options.clock.correction = correction;
+    auto f = RoomFusion::create(room_, status, options);
+    EXPECT_TRUE(f.ok()) << f.error();
+    owned_ = std::move(f).value();
+    *out = owned_.get();
+    std::vector<SetResult> sets;
+    std::vector<std::vector<std::uint8_t>> keep;
+    for (int i = 0; i < 100; ++i) {
+      const TimeNs t = ms(1000 + 40 * i);
+      for (int c = 0; c < 2; ++c) {
+        keep.push_back(rle::encode_mask(ideal_mask(room_, c, {{1.6, 2.4}}).data(), 160, 120, 160));
+        SilhouetteIn s;
+        s.camera = c == 0 ? "a" : "b";
+        s.frame_number = static_cast<std::uint64_t>(i);
+        s.capture_ns = t + (c == 1 ? ms(250) : 0);
+        s.width = 160;
+        s.height = 120;
+        s.mask = keep.back();
+        owned_->add_silhouette(s, t + ms(2));
+      }
+      for (auto& set : owned_->poll(t + ms(5))) sets.push_back(std::move(set));
+    }
+    return sets;
+  }
+  std::unique_ptr<RoomFusion> owned_;
+};
+
+TEST_F(SkewedCameraTest, TheRoomNamesTheCameraAndCountsItsFrames) {
+  dds::StatusRegistry status;
+  RoomFusion* fusion = nullptr;
+  const auto sets = run(status, align::ClockCorrection::off, &fusion);
+  EXPECT_EQ(fusion->clock_problems(), "b runs 0.250 s ahead of the room");
+  EXPECT_EQ(status.counter_value("frames_clock_out_of_tolerance"), 51u) << "b's frames from the full window on";
+  EXPECT_NEAR(status.gauge_value("clock_offset_ms.b"), 250.0, 1.5);
+  EXPECT_NEAR(status.gauge_value("clock_offset_ms.a"), 0.0, 1.5);
+  const auto snap = status.snapshot();
+  bool named = false;
+  for (const auto& e : snap.errors) named |= e == "room 'test-room': b runs 0.250 s ahead of the room";
+  EXPECT_TRUE(named);
+  for (std::size_t i = sets.size() - 10; i < sets.size(); ++i)
+    EXPECT_NE(sets[i].cameras_used.size(), 2u) << "b's frames never meet a's without the correction";
+}
+
+TEST_F(SkewedCameraTest, WithTheCorrectionItsFramesJoinTheRoomAgain) {
+  dds::StatusRegistry status;
+  RoomFusion* fusion = nullptr;
+  const auto sets = run(status, align::ClockCorrection::estimate, &fusion);
+  EXPECT_EQ(fusion->clock_problems(), "") << "corrected";
+  EXPECT_NEAR(status.gauge_value("clock_correction_ms.b"), 250.0, 1.5);
+  ASSERT_GT(sets.size(), 30u);
+  for (std::size_t i = sets.size() - 30; i < sets.size(); ++i) {
+    EXPECT_EQ(sets[i].cameras_used, (std::vector<std::string>{"a", "b"})) << "set " << i;
+    ASSERT_EQ(sets[i].detections.size(), 1u);
+  }
+}
+
+TEST(RoomTracking, DefaultsAreTheTrackersAndBadValuesNameTheField) {
+  const auto room = test_room();
+  const track::TrackerParams from_room = tracker_params(room.tracking()), defaults;
+  EXPECT_EQ(from_room.accel_noise, defaults.accel_noise);
+  EXPECT_EQ(from_room.detection_sigma_m, defaults.detection_sigma_m);
+  EXPECT_EQ(from_room.gate_chi2, defaults.gate_chi2);
+  EXPECT_EQ(from_room.gate_max_m, defaults.gate_max_m);
+  EXPECT_EQ(from_room.confirm_hits, defaults.confirm_hits);
+  EXPECT_EQ(from_room.confirm_window, defaults.confirm_window);
+  EXPECT_EQ(from_room.lost_after_s, defaults.lost_after_s);
+  EXPECT_EQ(from_room.delete_after_s, defaults.delete_after_s);
+  EXPECT_EQ(from_room.tag_max_age_s, defaults.tag_max_age_s);
+  EXPECT_EQ(from_room.tag_updates_position, defaults.tag_updates_position);
+
+  std::string text = R"(id: "r" grid { size_x: 4 size_y: 4 cell_size: 0.25 }
+    cameras { id: "a" image_width: 160 image_height: 120 view_width: 160 view_height: 120
+      intrinsics { fx: 150 fy: 150 cx: 80 cy: 60 }
+      pose { position { x: 0 y: 0 z: 2.5 } look_at { x: 2 y: 2 z: 0 } } }
+    tracking { confirm_hits: 6 confirm_window: 5 delete_after: 0.1 })";
+  auto bad = config::parse_room(text, "bad.textproto");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("tracking.confirm_hits: must be at most confirm_window"), std::string::npos)
+      << bad.error();
+  EXPECT_NE(bad.error().find("tracking.delete_after: must be at least lost_after"), std::string::npos)
+      << bad.error();
+}
+
 TEST_F(RoomFusionTest, FusionOffIgnoresTags) {
   dds::StatusRegistry status;
   FusionOptions options;

@@ -139,6 +139,19 @@ TEST(PomFile, MalformedLinesNameFileAndLine) {
   expect_error("ROOM 10 8 1 2\nFOO 1\n", "bad.pom:2: unknown keyword 'FOO'");
 }
 
+// Found by the fuzzer (tests/pomfile/fuzz_pom.cpp): ROOM alone allocates
+// every rectangle, and accepted up to 1e8 of them (1.6 GB from a 20-byte
+// line; 1.3 million took the fuzzer's round trip past 10 s). Now 1e7.
+TEST(PomFile, RoomWithTooManyRectanglesIsRefusedBeforeAllocating) {
+  expect_error("ROOM 160 120 3 4000000\n",
+               "bad.pom:1: ROOM: 3 cameras x 4000000 locations is more than 10000000 rectangles");
+  expect_error("ROOM 160 120 100 1000000\n",
+               "bad.pom:1: ROOM: 100 cameras x 1000000 locations is more than 10000000 rectangles");
+  auto ok = parse_pom("ROOM 160 120 2 1332\n", "ok.pom");
+  ASSERT_TRUE(ok.ok()) << ok.error();
+  EXPECT_EQ(ok->rectangles.at(1).size(), 1332u);
+}
+
 TEST(PomFile, UnreadableFileIsNamed) {
   auto p = read_pom_file("/nonexistent/dir/x.pom");
   ASSERT_FALSE(p.ok());

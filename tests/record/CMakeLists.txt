@@ -20,3 +20,13 @@ pomnet_test(NAME record_roundtrip_test SOURCES record_roundtrip_test.cpp DEPS po
 target_compile_definitions(record_roundtrip_test PRIVATE POMNET_EXE="$<TARGET_FILE:pomnet>"
   POMNET_FUSION_SERVER="$<TARGET_FILE:pomnet-fusion-server>" POMNET_EDGE_CAMERA="$<TARGET_FILE:pomnet-edge-camera>")
 add_dependencies(record_roundtrip_test pomnet pomnet-fusion-server pomnet-edge-camera)
+
+# libFuzzer target for the MCAP reader: files users bring from elsewhere
+# (cmake/PomnetFuzz.cmake; seeds in corpus_mcap/: small files of each
+# compression, one cut short, two real recordings).
+pomnet_fuzz_test(NAME mcap_fuzz_read MAX_LEN 16384 CORPUS corpus_mcap
+  SOURCES fuzz_mcap.cpp ${CMAKE_SOURCE_DIR}/common/mcap/src/mcap.cpp
+  INCLUDES ${CMAKE_SOURCE_DIR}/common/mcap/include
+  LIBS -lzstd -llz4
+  DEPENDS ${CMAKE_SOURCE_DIR}/common/mcap/include/pomnet/mcap/mcap.hpp
+    ${CMAKE_SOURCE_DIR}/common/core/include/pomnet/status.hpp)

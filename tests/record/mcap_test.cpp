@@ -169,6 +169,63 @@ TEST(Mcap, CorruptSummaryIsAnError) {
   EXPECT_NE(f.error().find("summary CRC mismatch"), std::string::npos) << f.error();
 }
 
+// Found by the fuzzer (tests/record/fuzz_mcap.cpp): a footer whose summary
+// offsets start before its summary made the reader walk past the buffer.
+TEST(Mcap, FooterWithSummaryOffsetsBeforeTheSummaryIsAnError) {
+  auto w = write_file(Compression::kNone, 1024, 100);
+  auto bytes = w.bytes;
+  const std::size_t footer_body =
+      bytes.size() - 8 - 20;  // summary_start, summary_offset_start, crc
+  auto u64_at = [&](std::size_t i) {
+    std::uint64_t v = 0;
+    for (int b = 0; b < 8; ++b) v |= static_cast<std::uint64_t>(bytes[i + b]) << (8 * b);
+    return v;
+  };
+  const std::uint64_t summary_start = u64_at(footer_body);
+  ASSERT_GT(summary_start, 16u);
+  const std::uint64_t bad = summary_start - 16;
+  for (int b = 0; b < 8; ++b)
+    bytes[footer_body + 8 + b] = static_cast<std::uint8_t>(bad >> (8 * b));
+  for (int b = 0; b < 4; ++b)
+    bytes[footer_body + 16 + b] = 0;  // no summary CRC: the offsets are read
+  auto f = read(bytes);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().find("before the summary"), std::string::npos) << f.error();
+}
+
+// The first Chunk record's uncompressed_size field (after magic, header,
+// and the schemas and channels written before it).
+std::size_t first_chunk_uncompressed_size_field(const std::vector<std::uint8_t>& bytes) {
+  std::size_t pos = 8;
+  while (pos + 9 <= bytes.size()) {
+    std::uint64_t len = 0;
+    for (int b = 0; b < 8; ++b) len |= static_cast<std::uint64_t>(bytes[pos + 1 + b]) << (8 * b);
+    if (bytes[pos] == 0x06) return pos + 9 + 16;
+    pos += 9 + static_cast<std::size_t>(len);
+  }
+  ADD_FAILURE() << "no chunk";
+  return 0;
+}
+
+// Found by the fuzzer: a chunk header claiming gigabytes made the reader
+// allocate them before decompressing a byte; now the buffer grows with
+// what the codec really gives, and the mismatch is an error.
+TEST(Mcap, ChunkClaimingGigabytesIsAnErrorWithoutAllocatingThem) {
+  for (auto c : {Compression::kNone, Compression::kZstd, Compression::kLz4}) {
+    auto w = write_file(c, 1024, 100);
+    auto bytes = w.bytes;
+    const std::size_t field = first_chunk_uncompressed_size_field(bytes);
+    ASSERT_GT(field, 0u);
+    const std::uint64_t claim = std::uint64_t{15}
+                                << 30;  // 15 GiB, under the 16 GiB plausibility bound
+    for (int b = 0; b < 8; ++b) bytes[field + b] = static_cast<std::uint8_t>(claim >> (8 * b));
+    auto f = read(bytes);
+    ASSERT_FALSE(f.ok()) << compression_name(c);
+    EXPECT_NE(f.error().find("header says " + std::to_string(claim)), std::string::npos)
+        << f.error();
+  }
+}
+
 TEST(Mcap, NotMcapIsAnError) {
   std::vector<std::uint8_t> junk(100, 'x');
   auto f = read(junk);

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "pomnet/record/option_parser.hpp"
 #include "pomnet/record/playback.hpp"
 
 namespace pomnet::record {
@@ -127,56 +126,6 @@ TEST(ProgressLine, ShowsTimePercentRateAndPause) {
   EXPECT_NE(line.find("25.0 %"), std::string::npos) << line;
   EXPECT_NE(line.find("2.00x"), std::string::npos) << line;
   EXPECT_NE(line.find("PAUSED"), std::string::npos) << line;
-}
-
-std::vector<char*> argv_of(std::vector<std::string>& args) {
-  std::vector<char*> v;
-  for (auto& a : args) v.push_back(a.data());
-  return v;
-}
-
-TEST(OptionParser, ParsesTheTableAndGeneratesHelp) {
-  double rate = 1;
-  bool loop = false;
-  std::string room;
-  std::vector<std::string> topics, files;
-  dds::ParticipantOptions dds;
-  OptionParser p("pomnet test", "FILE... [options]", "Test.");
-  p.number("--rate", "R", "speed", rate).flag("--loop", "again", loop).text("--room", "ROOM", "room", room);
-  p.list("--topics", "a,b", "topics", topics).positionals("FILE", files).participant(dds);
-  std::vector<std::string> args{"x", "a.mcap", "--rate", "2.5", "--loop", "--topics", "t1,,t2", "--domain", "7",
-                                "b.mcap", "--room", "lab"};
-  auto argv = argv_of(args);
-  ASSERT_TRUE(p.parse(static_cast<int>(argv.size()), argv.data()));
-  EXPECT_DOUBLE_EQ(rate, 2.5);
-  EXPECT_TRUE(loop);
-  EXPECT_EQ(room, "lab");
-  EXPECT_EQ(topics, (std::vector<std::string>{"t1", "t2"}));
-  EXPECT_EQ(files, (std::vector<std::string>{"a.mcap", "b.mcap"}));
-  EXPECT_EQ(dds.domain_id, 7);
-  const std::string help = p.help();
-  for (const char* opt : {"--rate R", "--loop", "--room ROOM", "--topics a,b", "--domain", "--help"})
-    EXPECT_NE(help.find(opt), std::string::npos) << opt << "\n" << help;
-}
-
-TEST(OptionParser, BadInputNamesTheOption) {
-  double rate = 1;
-  OptionParser p("pomnet test", "", "");
-  p.number("--rate", "R", "speed", rate);
-  auto fails = [&](std::vector<std::string> args, const std::string& what) {
-    auto argv = argv_of(args);
-    try {
-      p.parse(static_cast<int>(argv.size()), argv.data());
-      ADD_FAILURE() << "no error for " << what;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
-  fails({"x", "--rate", "fast"}, "--rate: expected a positive number");
-  fails({"x", "--rate", "0"}, "--rate");
-  fails({"x", "--rate"}, "--rate needs a value");
-  fails({"x", "--speed", "2"}, "unknown option \"--speed\"");
-  fails({"x", "file.mcap"}, "unexpected argument");
 }
 
 }  // namespace

@@ -28,6 +28,7 @@
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/mcap/mcap.hpp"
 #include "pomnet/record/record_common.hpp"
+#include "../support/test_domain.hpp"
 
 namespace pomnet {
 namespace {
@@ -37,7 +38,7 @@ using namespace std::chrono_literals;
 
 const std::string kProfile = std::string(POMNET_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
 
-int unique_domain(int salt) { return 120 + (static_cast<int>(::getpid()) * 3 + salt) % 100; }
+using pomnet::test::unique_domain;
 
 fs::path temp_dir(const std::string& name) {
   fs::path d = fs::path(POMNET_BINARY_DIR) / "tests" / "record" / "tmp" / (name + "_" + std::to_string(::getpid()));

@@ -32,6 +32,7 @@
 #include "pomnet/clock.hpp"
 #include "pomnet/mcap/mcap.hpp"
 #include "pomnet/record/record_common.hpp"
+#include "../support/test_domain.hpp"
 
 namespace pomnet {
 namespace {
@@ -139,7 +140,7 @@ TEST(RecordRoundTrip, LiveRunRecordedThenSolvedOfflineOrReplayedGivesTheSameDete
     const auto code = sim.wait_for_exit(300s);
     ASSERT_TRUE(code && *code == 0) << sim.log();
   }
-  const int domain = 40 + static_cast<int>(::getpid()) % 30;
+  const int domain = pomnet::test::unique_domain();
   const std::vector<std::string> dds{"--profile", kProfile, "--domain", std::to_string(domain)};
   auto with_dds = [&](std::vector<std::string> v) {
     v.insert(v.end(), dds.begin(), dds.end());
@@ -267,7 +268,7 @@ TEST(RecordRoundTrip, LiveRunRecordedThenSolvedOfflineOrReplayedGivesTheSameDete
 
   // Replayed over DDS into a fresh fusion server (silhouettes and UWB only,
   // another domain): the live detections again.
-  const int replay_domain = 220 + static_cast<int>(::getpid()) % 10;
+  const int replay_domain = pomnet::test::unique_domain(1);
   const std::vector<std::string> dds2{"--profile", kProfile, "--domain", std::to_string(replay_domain)};
   auto with_dds2 = [&](std::vector<std::string> v) {
     v.insert(v.end(), dds2.begin(), dds2.end());

@@ -11,3 +11,9 @@ pomnet_fuzz_test(NAME uwb_fuzz_parse MAX_LEN 256
   SOURCES fuzz_parse.cpp ${CMAKE_SOURCE_DIR}/edge-uwb/src/parse.cpp
   DEPENDS ${CMAKE_SOURCE_DIR}/edge-uwb/include/pomnet/edge_uwb/parse.hpp
     ${CMAKE_SOURCE_DIR}/common/core/include/pomnet/clock.hpp)
+
+# libFuzzer target for the TCP text stream: LineFramer + parse_line.
+pomnet_fuzz_test(NAME uwb_fuzz_tcp_lines MAX_LEN 8192 CORPUS corpus_tcp
+  SOURCES fuzz_tcp_lines.cpp ${CMAKE_SOURCE_DIR}/edge-uwb/src/parse.cpp
+  DEPENDS ${CMAKE_SOURCE_DIR}/edge-uwb/include/pomnet/edge_uwb/parse.hpp
+    ${CMAKE_SOURCE_DIR}/common/core/include/pomnet/clock.hpp)

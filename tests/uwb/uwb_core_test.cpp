@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "uwb_test_util.hpp"
 
@@ -98,6 +101,42 @@ TEST(Line, KeepAliveHeaderAndMalformed) {
   // nan and inf parse, to be dropped as not finite by the validator.
   EXPECT_EQ(parse_line("1,1,nan,1,1,1").kind, Parsed::Kind::kReading);
   EXPECT_EQ(parse_line("1,1,1,inf,1,1").kind, Parsed::Kind::kReading);
+}
+
+// The TCP stream's framing (LineFramer, fuzzed by tests/uwb/fuzz_tcp_lines.cpp):
+// the same lines however the stream is cut, CR left for parse_line, a line
+// over the bound reported once and skipped to its newline.
+TEST(LineFramer, SameLinesWhateverTheSegmentsAndOversizeOnce) {
+  const std::string stream = "1,2,3,4,5,6\r\n" + std::string(50, 'x') + "\n\nKA\r\n7,8,9,1,2,3";
+  auto frame = [&](std::size_t piece) {
+    std::vector<std::string> out;
+    LineFramer framer(20);
+    for (std::size_t i = 0; i < stream.size(); i += piece) {
+      framer.feed(
+          std::string_view(stream).substr(i, piece),
+          [&](std::string_view l) { out.emplace_back(l); },
+          [&] { out.emplace_back("<oversize>"); });
+      EXPECT_LE(framer.pending_size(), 20u);
+    }
+    return out;
+  };
+  const std::vector<std::string> expected{"1,2,3,4,5,6\r", "<oversize>", "", "KA\r"};
+  for (std::size_t piece : {std::size_t{1}, std::size_t{3}, std::size_t{7}, stream.size()})
+    EXPECT_EQ(frame(piece), expected) << piece;
+  // The unfinished last line waits; reset() forgets it (a new connection).
+  LineFramer framer(20);
+  framer.feed(
+      "7,8,9", [](std::string_view) { FAIL(); }, [] { FAIL(); });
+  EXPECT_EQ(framer.pending_size(), 5u);
+  framer.reset();
+  EXPECT_EQ(framer.pending_size(), 0u);
+  // Exactly the bound is a line; one more byte is oversize.
+  std::vector<std::string> got;
+  LineFramer edge(4);
+  edge.feed(
+      "abcd\nabcde\nab\n", [&](std::string_view l) { got.emplace_back(l); },
+      [&] { got.emplace_back("!"); });
+  EXPECT_EQ(got, (std::vector<std::string>{"abcd", "!", "ab"}));
 }
 
 TEST(RoomFrame, TransformAndBounds) {

@@ -20,10 +20,8 @@ int run_extrinsics(int argc, char** argv);
 // (see --help)" and returns 2, input_error prints the message and returns 1.
 int usage_error(const std::string& command, const std::string& message);
 int input_error(const std::string& message);
+// A number in a points file (the command lines use pomnet::options).
 std::optional<double> to_double(const std::string& s);
-std::optional<int> to_int(const std::string& s);
-// "9x6" -> (9, 6); nullopt unless both are positive integers.
-std::optional<cv::Size> to_size(const std::string& s);
 
 // One row of a points file: room point (metres) and its pixel in the
 // captured image; `line` is the 1-based line of the file.

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "calibrate.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace pomnet::tools {
@@ -32,34 +33,15 @@ std::optional<double> to_double(const std::string& s) {
   return v;
 }
 
-std::optional<int> to_int(const std::string& s) {
-  if (s.empty()) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (end != s.c_str() + s.size() || errno == ERANGE || v < -1000000000L || v > 1000000000L)
-    return std::nullopt;
-  return static_cast<int>(v);
-}
-
-std::optional<cv::Size> to_size(const std::string& s) {
-  const auto x = s.find_first_of("xX");
-  if (x == std::string::npos) return std::nullopt;
-  const auto w = to_int(s.substr(0, x));
-  const auto h = to_int(s.substr(x + 1));
-  if (!w || !h || *w <= 0 || *h <= 0) return std::nullopt;
-  return cv::Size(*w, *h);
-}
-
 }  // namespace calibrate
 
 namespace {
 
-constexpr const char* kHelp =
-    R"(usage: pomnet calibrate intrinsics --board COLSxROWS --square METRES --room FILE --camera ID (IMAGE... | VIDEO)
-       pomnet calibrate extrinsics --room FILE --camera ID --points FILE.csv [--image FRAME --check OUT.png]
+constexpr const char* kUsage =
+    R"(intrinsics --board COLSxROWS --square METRES --room FILE --camera ID (IMAGE... | VIDEO)
+       pomnet calibrate extrinsics --room FILE --camera ID --points FILE.csv [--image FRAME --check OUT.png])";
 
-Calibrates one camera of a room description and writes the result into its
+constexpr const char* kDescription = R"(Calibrates one camera of a room description and writes the result into its
 cameras { } block:
   intrinsics   image size, camera matrix and distortion, from chessboard
                images or a video (OpenCV calibrateCamera)
@@ -70,29 +52,23 @@ calibration file (OpenCV YAML/XML/JSON) instead: pomnet import --calibration.
 
 The room file is rewritten only when the changed room validates; comments are
 not kept, the previous file stays as FILE.bak. `pomnet calibrate <step> --help`
-lists each step's options.
-
-Exit codes: 0 done, 1 bad input (the message names the file and what is wrong), 2 bad usage.
-)";
+lists each step's options.)";
 
 }  // namespace
 
 int run_calibrate(int argc, char** argv) {
-  if (argc < 2) {
-    std::fputs(kHelp, stderr);
-    return 2;
-  }
+  CLI::App app{kDescription, "pomnet calibrate"};
+  options::setup(app, kUsage);
+  // Each step parses its own options, --help included.
+  app.add_subcommand("intrinsics", "image size, camera matrix and distortion from a chessboard")
+      ->prefix_command()
+      ->set_help_flag();
+  app.add_subcommand("extrinsics", "the pose from measured room points")->prefix_command()->set_help_flag();
+  app.require_subcommand(1);
+  if (const auto code = options::parse(app, argc, argv)) return *code;
   const std::string_view step = argv[1];
-  if (step == "-h" || step == "--help") {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
   if (step == "intrinsics") return calibrate::run_intrinsics(argc - 1, argv + 1);
-  if (step == "extrinsics") return calibrate::run_extrinsics(argc - 1, argv + 1);
-  std::fprintf(stderr,
-               "pomnet calibrate: unknown step '%s': intrinsics or extrinsics (see --help)\n",
-               argv[1]);
-  return 2;
+  return calibrate::run_extrinsics(argc - 1, argv + 1);
 }
 
 }  // namespace pomnet::tools

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "calibrate.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/tools/room_edit.hpp"
 
 namespace pomnet::tools::calibrate {
@@ -20,46 +21,22 @@ namespace fs = std::filesystem;
 constexpr const char* kCommand = "extrinsics";
 constexpr int kMinPoints = 4;
 
-constexpr const char* kHelp =
-    R"(usage: pomnet calibrate extrinsics --room FILE --camera ID --points FILE.csv
-                                   [--image FRAME --check OUT.png] [--dry-run]
+constexpr const char* kUsage = R"(--room FILE --camera ID --points FILE.csv
+                                   [--image FRAME --check OUT.png] [--dry-run])";
 
-Finds the camera's pose from points of the room whose position you measured
+constexpr const char* kDescription = R"(Finds the camera's pose from points of the room whose position you measured
 and whose pixel you read in a frame of the camera: cv::solvePnP with the
 camera's intrinsics and distortion from the room file (calibrate them first).
 Prints each point's reprojection error and the RMS, then writes the pose into
 the camera's block as rvec + tvec (OpenCV Rodrigues, room -> camera, metres),
-replacing a position + look_at pose.
+replacing a position + look_at pose.)";
 
-  --room FILE         the room description (protobuf text format) to change
-  --camera ID         the camera: its cameras { id: "ID" } block must exist,
-                      with image_width, image_height and intrinsics
-  --points FILE.csv   one point per line: x,y,z,u,v = the room point (metres,
-                      room frame: z up, floor z = 0) and its pixel in the
-                      captured image (as the camera records it, distortion
-                      included; not the POM view). Commas or spaces between
-                      values; '#' starts a comment; a header line (x,y,z,u,v)
-                      is allowed. At least 4 points, better 6 or more spread
-                      over the view (e.g. floor tile corners, marks on walls)
-  --image FRAME       a frame of the camera (image_width x image_height) ...
-  --check OUT.png     ... over which to draw the room's floor grid (cell lines,
-                      projected with the new pose and the distortion), the
-                      measured pixels (green circles) and the reprojected room
-                      points (red crosses), numbered as in the file; written
-                      even when the room then fails to validate
-  --dry-run           print the result, do not change the room file
-  -h, --help          this text
-
-Solver: SOLVEPNP_ITERATIVE; SQPNP, and IPPE when the points are coplanar, are
+constexpr const char* kNotes = R"(Solver: SOLVEPNP_ITERATIVE; SQPNP, and IPPE when the points are coplanar, are
 tried too (each refined by Levenberg-Marquardt); the lowest RMS wins.
 
 The room file is rewritten (protobuf text format) only when the changed room
 validates; comments and layout are not kept: the previous file stays as
-FILE.bak.
-
-Exit codes: 0 done, 1 bad input (the message names the file and what is
-wrong), 2 bad usage.
-)";
+FILE.bak.)";
 
 struct Options {
   std::string room, camera, points, image, check;
@@ -185,27 +162,32 @@ void print(const Problem& p, const std::vector<PointPair>& points, const Solutio
 }
 
 std::optional<int> parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    }
-    if (arg == "--dry-run") {
-      o.dry_run = true;
-    } else if (arg == "--room" || arg == "--camera" || arg == "--points" || arg == "--image" ||
-               arg == "--check") {
-      if (i + 1 >= argc) return usage_error(kCommand, arg + " needs a value");
-      std::string& target = arg == "--room"     ? o.room
-                            : arg == "--camera" ? o.camera
-                            : arg == "--points" ? o.points
-                            : arg == "--image"  ? o.image
-                                                : o.check;
-      target = argv[++i];
-    } else {
-      return usage_error(kCommand, "unknown argument '" + arg + "'");
-    }
-  }
+  CLI::App app{kDescription, "pomnet calibrate extrinsics"};
+  options::setup(app, kUsage, kNotes);
+  app.add_option("--room", o.room, "the room description (protobuf text format) to change")->option_text("FILE");
+  app.add_option("--camera", o.camera,
+                 "the camera: its cameras { id: \"ID\" } block must exist,\n"
+                 "with image_width, image_height and intrinsics")
+      ->option_text("ID");
+  app.add_option("--points", o.points,
+                 "one point per line: x,y,z,u,v = the room point (metres,\n"
+                 "room frame: z up, floor z = 0) and its pixel in the\n"
+                 "captured image (as the camera records it, distortion\n"
+                 "included; not the POM view). Commas or spaces between\n"
+                 "values; '#' starts a comment; a header line (x,y,z,u,v)\n"
+                 "is allowed. At least 4 points, better 6 or more spread\n"
+                 "over the view (e.g. floor tile corners, marks on walls)")
+      ->option_text("FILE.csv");
+  app.add_option("--image", o.image, "a frame of the camera (image_width x image_height) ...")->option_text("FRAME");
+  app.add_option("--check", o.check,
+                 "... over which to draw the room's floor grid (cell lines,\n"
+                 "projected with the new pose and the distortion), the\n"
+                 "measured pixels (green circles) and the reprojected room\n"
+                 "points (red crosses), numbered as in the file; written\n"
+                 "even when the room then fails to validate")
+      ->option_text("OUT.png");
+  app.add_flag("--dry-run", o.dry_run, "print the result, do not change the room file");
+  if (const auto code = options::parse(app, argc, argv)) return code;
   if (o.room.empty()) return usage_error(kCommand, "--room FILE is required");
   if (o.camera.empty()) return usage_error(kCommand, "--camera ID is required");
   if (o.points.empty()) return usage_error(kCommand, "--points FILE.csv is required");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "calibrate.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/tools/room_edit.hpp"
 
 namespace pomnet::tools::calibrate {
@@ -24,45 +25,23 @@ constexpr const char* kCommand = "intrinsics";
 constexpr int kMinViews = 3;
 constexpr int kDefaultVideoFrames = 40;
 
-constexpr const char* kHelp =
-    R"(usage: pomnet calibrate intrinsics --board COLSxROWS --square METRES --room FILE --camera ID
-                                   [options] (IMAGE... | VIDEO)
+constexpr const char* kUsage = R"(--board COLSxROWS --square METRES --room FILE --camera ID
+                                   [options] (IMAGE... | VIDEO))";
 
-Finds a chessboard in each image (or in frames sampled from one video): its
+constexpr const char* kDescription = R"(Finds a chessboard in each image (or in frames sampled from one video): its
 inner corners (cv::findChessboardCorners, refined by cv::cornerSubPix), then
 calibrates the camera (cv::calibrateCamera, distortion k1 k2 p1 p2 k3).
 Prints the camera matrix, the distortion, the RMS reprojection error, and
 which images were used and which rejected (and why). Then writes
 image_width, image_height, intrinsics and distortion into the camera's block
-of the room file; the rest of the block (pose, view size, fps) is kept.
+of the room file; the rest of the block (pose, view size, fps) is kept.)";
 
-  --board COLSxROWS   inner corners of the board along its two sides, e.g. 9x6
-                      for a board of 10 x 7 squares
-  --square METRES     side of one square, metres (e.g. 0.025)
-  --room FILE         the room description (protobuf text format) to change
-  --camera ID         the camera: its cameras { id: "ID" } block must exist
-  IMAGE...            the photos of the board, all of the same size (any
-                      format OpenCV reads); or
-  VIDEO               one video file (any OpenCV reads) with the board in view
-  --every N           with a video: look for the board in every N-th frame
-                      (default: every frame up to 40 frames, else the step
-                      that samples about 40 frames over the whole video)
-  --fix-aspect-ratio  calibrate with fx = fy (square pixels; OpenCV's
-                      CALIB_FIX_ASPECT_RATIO with ratio 1)
-  --zero-tangent      calibrate without tangential distortion (p1 = p2 = 0)
-  --dry-run           print the result, do not change the room file
-  -h, --help          this text
-
-At least 3 images (or frames) must show the whole board; 10 to 20 views, with
+constexpr const char* kNotes = R"(At least 3 images (or frames) must show the whole board; 10 to 20 views, with
 the board tilted and in every part of the image, give a good calibration.
 
 The room file is rewritten (protobuf text format) only when the changed room
 validates; comments and layout are not kept: the previous file stays as
-FILE.bak.
-
-Exit codes: 0 done, 1 bad input (the message names the file and what is
-wrong), 2 bad usage.
-)";
+FILE.bak.)";
 
 struct Options {
   cv::Size board;
@@ -249,50 +228,47 @@ void print(const Views& views, const Calibration& c, bool fix_aspect_ratio) {
 // Parses the arguments; returns an exit code when there is nothing more to do.
 std::optional<int> parse(int argc, char** argv, Options& o) {
   bool have_board = false, have_square = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    }
-    if (arg == "--fix-aspect-ratio")
-      o.fix_aspect_ratio = true;
-    else if (arg == "--zero-tangent")
-      o.zero_tangent = true;
-    else if (arg == "--dry-run")
-      o.dry_run = true;
-    else if (arg == "--board" || arg == "--square" || arg == "--room" || arg == "--camera" ||
-             arg == "--every") {
-      if (i + 1 >= argc) return usage_error(kCommand, arg + " needs a value");
-      const std::string v = argv[++i];
-      if (arg == "--board") {
-        const auto b = to_size(v);
-        if (!b || b->width < 2 || b->height < 2)
-          return usage_error(
-              kCommand,
-              "--board needs COLSxROWS inner corners, at least 2x2 (e.g. 9x6), got '" + v + "'");
-        o.board = *b;
-        have_board = true;
-      } else if (arg == "--square") {
-        const auto s = to_double(v);
-        if (!s || !(*s > 0))
-          return usage_error(kCommand, "--square needs a length > 0 in metres, got '" + v + "'");
-        o.square = *s;
-        have_square = true;
-      } else if (arg == "--every") {
-        const auto n = to_int(v);
-        if (!n || *n < 1)
-          return usage_error(kCommand, "--every needs an integer >= 1, got '" + v + "'");
-        o.every = *n;
-      } else {
-        (arg == "--room" ? o.room : o.camera) = v;
-      }
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      return usage_error(kCommand, "unknown option '" + arg + "'");
-    } else {
-      o.inputs.push_back(arg);
-    }
-  }
+  CLI::App app{kDescription, "pomnet calibrate intrinsics"};
+  options::setup(app, kUsage, kNotes);
+  options::add_parsed(app, "--board", "COLSxROWS",
+                      "inner corners of the board along its two sides, e.g. 9x6\nfor a board of 10 x 7 squares",
+                      [&](const std::string& v) {
+                        const auto x = v.find_first_of("xX");
+                        std::string w = v.substr(0, x), h = x == std::string::npos ? "" : v.substr(x + 1);
+                        if (x == std::string::npos || !options::whole(2, 100000)(w).empty() ||
+                            !options::whole(2, 100000)(h).empty())
+                          return Status::error("needs COLSxROWS inner corners, at least 2x2 (e.g. 9x6), got '" + v + "'");
+                        o.board = cv::Size(std::stoi(w), std::stoi(h));
+                        have_board = true;
+                        return Status::ok_status();
+                      });
+  options::add_parsed(app, "--square", "METRES", "side of one square, metres (e.g. 0.025)",
+                      [&](const std::string& v) {
+                        std::string t = v;
+                        if (!options::positive()(t).empty())
+                          return Status::error("needs a length > 0 in metres, got '" + v + "'");
+                        o.square = std::stod(v);
+                        have_square = true;
+                        return Status::ok_status();
+                      });
+  app.add_option("--room", o.room, "the room description (protobuf text format) to change")->option_text("FILE");
+  app.add_option("--camera", o.camera, "the camera: its cameras { id: \"ID\" } block must exist")->option_text("ID");
+  app.add_option("inputs", o.inputs,
+                 "the photos of the board, all of the same size (any format\n"
+                 "OpenCV reads); or one video file (any OpenCV reads) with the\n"
+                 "board in view")
+      ->option_text("IMAGE... | VIDEO");
+  app.add_option("--every", o.every,
+                 "with a video: look for the board in every N-th frame\n"
+                 "(default: every frame up to 40 frames, else the step\n"
+                 "that samples about 40 frames over the whole video)")
+      ->option_text("N")
+      ->check(options::whole(1, 1000000000));
+  app.add_flag("--fix-aspect-ratio", o.fix_aspect_ratio,
+               "calibrate with fx = fy (square pixels; OpenCV's\nCALIB_FIX_ASPECT_RATIO with ratio 1)");
+  app.add_flag("--zero-tangent", o.zero_tangent, "calibrate without tangential distortion (p1 = p2 = 0)");
+  app.add_flag("--dry-run", o.dry_run, "print the result, do not change the room file");
+  if (const auto code = options::parse(app, argc, argv)) return code;
   if (!have_board) return usage_error(kCommand, "--board COLSxROWS is required");
   if (!have_square) return usage_error(kCommand, "--square METRES is required");
   if (o.room.empty()) return usage_error(kCommand, "--room FILE is required");

@@ -18,8 +18,10 @@
 #include <spdlog/spdlog.h>
 
 #include "pomnet/dds/endpoint.hpp"
+#include "pomnet/dds/log_level_option.hpp"
 #include "pomnet/dds/logging.hpp"
 #include "pomnet/dds/participant.hpp"
+#include "pomnet/dds/participant_options.hpp"
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/dds/status_reporter.hpp"
 #include "pomnet/dds/topics.hpp"
@@ -30,26 +32,17 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr const char* kHelp =
-    "usage: pomnet dds-check [options]\n"
-    "\n"
+constexpr const char* kDescription =
     "For each topic type (Silhouette, UwbReading, OccupancyMap, Detections,\n"
     "NodeStatus) start a publishing and a subscribing DDS participant in this\n"
     "process, publish a few samples, and print per topic how many were written,\n"
-    "received and how many bytes flowed.\n"
-    "\n"
-    "options:\n"
-    "  --samples N           samples per topic (default 5, 1..1000)\n"
-    "  --timeout S           seconds to wait for everything to arrive (default 20)\n"
-    "  --log-level L         trace, debug, info, warn, error, off (default warn)\n"
-    "%s"
-    "  -h, --help            this text\n"
-    "\n"
+    "received and how many bytes flowed.";
+
+constexpr const char* kNotes =
     "Samples travel in the partition of a room named demo-<pid>, so a demo never\n"
     "mixes with another one or with a real room on the same domain.\n"
-    "\n"
-    "exit status: 0 every sample arrived; 1 some did not; 2 bad arguments;\n"
-    "3 DDS setup failed.\n";
+    "pomnet dds-check in particular: exit 1 when some sample did not arrive;\n"
+    "3 when the DDS setup failed.";
 
 // A 160x120 mask with one 20x60 person, as row-major alternating runs
 // starting with background, each run length a little-endian base-128 varint.
@@ -250,45 +243,22 @@ class TopicChannel final : public Channel {
   dds::Writer<T> writer_;
 };
 
-bool parse_int(const char* s, long lo, long hi, long& out) {
-  char* end = nullptr;
-  out = std::strtol(s, &end, 10);
-  return *s != '\0' && *end == '\0' && out >= lo && out <= hi;
-}
-
 }  // namespace
 
 int run_dds_check(int argc, char** argv) {
   dds::ParticipantOptions dds_options;
   long samples = 5, timeout_s = 20;
   spdlog::level::level_enum level = spdlog::level::warn;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string_view arg = argv[i];
-      if (arg == "-h" || arg == "--help") {
-        std::printf(kHelp, dds::kParticipantOptionsHelp);
-        return 0;
-      }
-      if (const int n = dds::parse_participant_option(argc, argv, i, dds_options); n > 0) {
-        i += n - 1;
-        continue;
-      }
-      const bool has_value = i + 1 < argc;
-      if (arg == "--samples" && has_value) {
-        if (!parse_int(argv[++i], 1, 1000, samples)) throw std::invalid_argument("--samples: want 1..1000");
-      } else if (arg == "--timeout" && has_value) {
-        if (!parse_int(argv[++i], 1, 3600, timeout_s)) throw std::invalid_argument("--timeout: want 1..3600 s");
-      } else if (arg == "--log-level" && has_value) {
-        const auto l = dds::parse_log_level(argv[++i]);
-        if (!l) throw std::invalid_argument(std::string("--log-level: unknown level '") + argv[i] + "'");
-        level = *l;
-      } else {
-        throw std::invalid_argument("unknown or incomplete option '" + std::string(arg) + "'");
-      }
-    }
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "pomnet dds-check: %s (see --help)\n", e.what());
-    return 2;
+  {
+    CLI::App app{kDescription, "pomnet dds-check"};
+    options::setup(app, "[options]", kNotes);
+    app.add_option("--samples", samples, "samples per topic")->option_text("N")->check(options::whole(1, 1000));
+    app.add_option("--timeout", timeout_s, "seconds to wait for everything to arrive")
+        ->option_text("S")
+        ->check(options::whole(1, 3600));
+    dds::add_log_level_option(app, level);
+    dds::add_participant_options(app, dds_options);
+    if (const auto code = options::parse(app, argc, argv)) return *code;
   }
   dds::init_logging("pomnet-demo", level);
 

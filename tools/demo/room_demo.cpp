@@ -28,9 +28,11 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "Detections.h"
+#include "NodeStatus.h"
 #include "Tracks.h"
 #include "pomnet/child_process.hpp"
 #include "pomnet/clock.hpp"
@@ -40,6 +42,7 @@
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/metrics/csv.hpp"
 #include "pomnet/sim/uwb_sim.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace pomnet::tools {
@@ -48,30 +51,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-constexpr const char* kHelp = R"(usage: pomnet demo [options]
-
-Runs a whole simulated room on this machine, every process over DDS on the
+constexpr const char* kDescription = R"(Runs a whole simulated room on this machine, every process over DDS on the
 loopback profile: simulates the scenario, starts pomnet-fusion-server,
 pomnet-edge-uwb and one pomnet-edge-camera per camera, replays the videos and
 the UWB readings (as live UDP location packets) in step, receives the
 detections over DDS, then stops every process with SIGTERM and prints the
 seed-style tables (UWB only, camera-only POM, fused; live and offline) and
-the path of the error-CDF picture.
-
-Options:
-  --duration S       seconds of the room to simulate and run (default 20)
-  --scenario FILE    pomnet sim scenario (default deploy/scenarios/paper.textproto)
-  --room FILE        room description (default deploy/rooms/paper-room.textproto)
-  --out DIR          working folder, replaced (default pomnet-demo)
-  --domain N         DDS domain id (default 42)
-  --profile FILE     Fast DDS profile of every process (default deploy/profiles/loopback.xml)
-  --bin-dir DIR      where the pomnet executables are (default: where this build put them)
-  --keep-sim         reuse DIR/sim when it is there (same duration) instead of simulating again
-  -h, --help         this text
-
-Exit codes: 0 the demo ran and every process stopped cleanly; 1 a step failed
-(its log under DIR/logs is named); 2 bad usage.
-)";
+the path of the error-CDF picture.)";
 
 struct Options {
   double duration_s = 20;
@@ -255,6 +241,38 @@ class LiveDetections {
   std::uint64_t sets_ = 0, detections_ = 0, tagged_ = 0, cameras_ = 0;
 };
 
+// Where the fusion server says a set's capture-to-publish time goes: the
+// stage gauges of its room's last heartbeat (p50/p99 over its last 250 sets).
+class ServerStages {
+ public:
+  explicit ServerStages(std::string node) : node_(std::move(node)) {}
+
+  void on_status(const pomnet::NodeStatus& s) {
+    if (s.node() != node_) return;
+    std::lock_guard lock(mutex_);
+    gauges_.clear();
+    for (const auto& g : s.gauges()) gauges_[g.name()] = g.value();
+  }
+
+  std::string summary() {
+    std::lock_guard lock(mutex_);
+    if (gauges_.empty()) return "no heartbeat from " + node_;
+    std::string out = "stages p50/p99 ms:";
+    for (const char* stage : {"transit", "set_wait", "queue", "solve", "publish"}) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " %s %.1f/%.1f", stage, gauges_[std::string("stage_ms_p50.") + stage],
+                    gauges_[std::string("stage_ms_p99.") + stage]);
+      out += buf;
+    }
+    return out + " (transit: capture to the set's last arrival)";
+  }
+
+ private:
+  std::string node_;
+  std::mutex mutex_;
+  std::map<std::string, double> gauges_;
+};
+
 // The live tracks, as the tracks CSV of pomnet eval --kind tracks.
 class LiveTracks {
  public:
@@ -303,45 +321,25 @@ std::optional<TimeNs> read_sim_start(const fs::path& frames_csv) {
 }
 
 std::optional<int> parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    }
-    if (arg == "--keep-sim") {
-      o.keep_sim = true;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "pomnet demo: unknown option or missing value '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-    const std::string v = argv[++i];
-    if (arg == "--duration") {
-      o.duration_s = std::atof(v.c_str());
-      if (!(o.duration_s >= 2)) {
-        std::fprintf(stderr, "pomnet demo: --duration needs at least 2 seconds\n");
-        return 2;
-      }
-    } else if (arg == "--scenario") {
-      o.scenario = v;
-    } else if (arg == "--room") {
-      o.room = v;
-    } else if (arg == "--out") {
-      o.out = v;
-    } else if (arg == "--domain") {
-      o.domain = std::atoi(v.c_str());
-    } else if (arg == "--profile") {
-      o.profile = v;
-    } else if (arg == "--bin-dir") {
-      o.bin_dir = v;
-    } else {
-      std::fprintf(stderr, "pomnet demo: unknown option '%s' (see --help)\n", std::string(arg).c_str());
-      return 2;
-    }
-  }
-  return std::nullopt;
+  CLI::App app{kDescription, "pomnet demo"};
+  options::setup(app, "[options]");
+  options::add_seconds(app, "--duration", o.duration_s, "seconds of the room to simulate and run", 2, 1e6);
+  app.add_option("--scenario", o.scenario, "pomnet sim scenario")->option_text("FILE");
+  app.add_option("--room", o.room, "room description")->option_text("FILE");
+  options::add_parsed(
+      app, "--out", "DIR", "working folder, replaced",
+      [&o](const std::string& v) {
+        o.out = v;
+        return Status::ok_status();
+      },
+      o.out.string());
+  // The DDS settings of every process the demo starts (its own defaults).
+  app.add_option("--domain", o.domain, "DDS domain id, 0..232")->option_text("N")->check(options::whole(0, 232))->group("DDS");
+  app.add_option("--profile", o.profile, "Fast DDS profile of every process")->option_text("FILE")->group("DDS");
+  app.add_option("--bin-dir", o.bin_dir, "where the pomnet executables are (default: where this build put them)")
+      ->option_text("DIR");
+  app.add_flag("--keep-sim", o.keep_sim, "reuse DIR/sim when it is there (same duration) instead of simulating again");
+  return options::parse(app, argc, argv);
 }
 
 }  // namespace
@@ -396,6 +394,9 @@ int run_room_demo(int argc, char** argv) {
       participant, {.partitions = {dds::partition_for_room(room->id())}, .qos = {}},
       [&live_tracks](const pomnet::Tracks& t) { live_tracks.on_sample(t); });
 
+  ServerStages stages("fusion-server/" + room->id());
+  dds::Reader<pomnet::NodeStatus> status_reader(participant, {.partitions = {}, .qos = {}},
+                                                [&stages](const pomnet::NodeStatus& s) { stages.on_status(s); });
   ChildProcess server(with_dds({exe.fusion_server, "--room", o.room, "--log-level", "warn"}),
                       (logs / "fusion-server.log").string());
   const int port = free_udp_port();
@@ -446,6 +447,7 @@ int run_room_demo(int argc, char** argv) {
   report_stop(uwb, "edge-uwb", false);
   report_stop(server, "fusion-server", false);
   std::printf("  %zu UWB packets sent; %s\n", replay.sent(), live.latency_summary().c_str());
+  std::printf("  %s\n", stages.summary().c_str());
   const fs::path live_csv = o.out / "live-fused.csv";
   if (!live.write(live_csv)) return fail(live_csv.string() + ": cannot write");
   const fs::path live_tracks_csv = o.out / "live-tracks.csv";

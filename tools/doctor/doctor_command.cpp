@@ -33,6 +33,8 @@
 #include "pomnet/dds/endpoint.hpp"
 #include "pomnet/dds/logging.hpp"
 #include "pomnet/dds/participant.hpp"
+#include "pomnet/dds/participant_options.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/dds/partition.hpp"
 #include "pomnet/dds/shutdown.hpp"
 #include "pomnet/dds/topics.hpp"
@@ -43,9 +45,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr const char* kHelp =
-    "usage: pomnet doctor [options]\n"
-    "\n"
+constexpr const char* kDescription =
     "Listens to DDS for a while and prints, per room: the pomnet processes seen\n"
     "(their last heartbeat on pomnet/status: kind, host, pid, state, rate and\n"
     "every nonzero drop/loss/error counter), the silhouette rate of each\n"
@@ -53,39 +53,14 @@ constexpr const char* kHelp =
     "cameras that a room description expects but that publish nothing, and the\n"
     "fusion servers writing each room's detections with their ownership\n"
     "strength (readers use the strongest live one; the others are standbys).\n"
-    "All rooms are watched (partition pomnet.room.*).\n"
-    "\n"
-    "options:\n"
-    "  --duration S          seconds to listen (default 3, 0.5..3600)\n"
-    "  --room FILE           room description (protobuf text) whose cameras are\n"
-    "                        expected; repeat for more rooms. The room is listed\n"
-    "                        even when nothing of it is seen.\n"
-    "  --participants        also list every DDS participant discovery found (also\n"
-    "                        those that send no heartbeat, e.g. other DDS vendors)\n"
-    "                        and the topics and partitions each one writes\n"
-    "  --stale S             a heartbeat older than S seconds is marked STALE\n"
-    "                        (default 3)\n"
-    "  --clock-warn-ms MS    warn about a node whose clock is more than MS off\n"
-    "                        this host's (default 10: a quarter of a frame at\n"
-    "                        25 frames/s). The offset is the least of (arrival\n"
-    "                        time - the heartbeat's send time) over the\n"
-    "                        heartbeats heard live (not the one kept by DDS), so\n"
-    "                        queueing does not count; it includes the network's\n"
-    "                        delay, a fraction of a millisecond on a LAN. Listen\n"
-    "                        3 s or more: heartbeats come once a second\n"
-    "  --json                print the report as one JSON object (nodes with their\n"
-    "                        clock offsets and counters; rooms with camera, tag,\n"
-    "                        detection and track rates and missing cameras)\n"
-    "  --log-level L         trace, debug, info, warn, error, off (default warn)\n"
-    "%s"
-    "  -h, --help            this text\n"
-    "\n"
+    "All rooms are watched (partition pomnet.room.*).";
+
+constexpr const char* kNotes =
     "Use the same profile and domain as the processes (on an installed box:\n"
     "/etc/pomnet/pomnet.env sets FASTRTPS_DEFAULT_PROFILES_FILE).\n"
     "\n"
-    "exit status: 0 something was seen and no expected camera is missing;\n"
-    "1 nothing seen, or an expected camera is missing; 2 bad arguments;\n"
-    "3 a room file or the DDS setup failed.\n";
+    "pomnet doctor in particular: exit 1 when nothing was seen, or an expected\n"
+    "camera is missing; 3 also when the DDS setup failed.";
 
 struct Options {
   double duration_s = 3.0;
@@ -308,6 +283,14 @@ const char* track_state_name(unsigned state) {
   return "unknown";
 }
 
+// The POM kernels a fusion server's room runs ("avx512", "avx2", "neon", ...):
+// its gauge "pom_kernels.<name>"; empty when it reports none.
+std::string pom_kernels(const pomnet::NodeStatus& s) {
+  for (const auto& g : s.gauges())
+    if (g.name().rfind("pom_kernels.", 0) == 0) return g.name().substr(12);
+  return {};
+}
+
 void print_node(const NodeSeen& n, std::int64_t now_ns, const Options& opt) {
   const auto& s = n.status;
   const double age_s = static_cast<double>(now_ns - s.time_ns()) / 1e9;
@@ -337,9 +320,13 @@ void print_node(const NodeSeen& n, std::int64_t now_ns, const Options& opt) {
       if (g.name() == name) return g.value();
     return std::nullopt;
   };
+  const std::string kernels = pom_kernels(s);  // empty from servers before it was reported
   if (const auto p50 = gauge("solve_cpu_ms_p50")) {
-    std::printf("      solver: %.1f ms p50, %.1f ms p99 CPU per set, %.0f iterations\n", *p50,
-                gauge("solve_cpu_ms_p99").value_or(0), gauge("iterations").value_or(0));
+    std::printf("      solver: %.1f ms p50, %.1f ms p99 CPU per set, %.0f iterations%s\n", *p50,
+                gauge("solve_cpu_ms_p99").value_or(0), gauge("iterations").value_or(0),
+                kernels.empty() ? "" : (", kernels " + kernels).c_str());
+  } else if (!kernels.empty()) {
+    std::printf("      solver: kernels %s\n", kernels.c_str());
   }
   if (!s.errors().empty()) std::printf("      last error: %s\n", s.errors().back().c_str());
 }
@@ -385,6 +372,7 @@ void print_json(const std::map<std::string, NodeSeen>& nodes, const std::map<std
            ",\"heartbeat_age_s\":" + json_number(static_cast<double>(now_ns - s.time_ns()) / 1e9) +
            ",\"clock_offset_ms\":" + (offset ? json_number(*offset) : "null") +
            ",\"clock_warning\":" + (offset && std::abs(*offset) > opt.clock_warn_ms ? "true" : "false") +
+           (pom_kernels(s).empty() ? "" : ",\"pom_kernels\":" + json_string(pom_kernels(s))) +
            ",\"counters\":{";
     bool first_counter = true;
     for (const auto& c : s.counters()) {
@@ -529,55 +517,44 @@ int report(const Observations& seen, const DiscoveryWatch& watch, double duratio
   return anything && !any_missing ? 0 : 1;
 }
 
-// text as a number in [lo, hi] of `unit`s, or std::invalid_argument naming the option.
-double parse_number(std::string_view what, const char* text, double lo, double hi, const char* unit = "seconds") {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v >= lo && v <= hi))
-    throw std::invalid_argument(std::string(what) + " must be a number of " + unit + " in [" + std::to_string(lo) +
-                                ", " + std::to_string(hi) + "], got '" + text + "'");
-  return v;
-}
-
 }  // namespace
 
 int run_doctor(int argc, char** argv) {
   Options opt;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string_view a = argv[i];
-      auto value = [&]() -> const char* {
-        if (i + 1 >= argc) throw std::invalid_argument(std::string(a) + " needs a value");
-        return argv[++i];
-      };
-      if (a == "-h" || a == "--help") {
-        std::printf(kHelp, dds::kParticipantOptionsHelp);
-        return 0;
-      } else if (a == "--duration") {
-        opt.duration_s = parse_number("--duration", value(), 0.5, 3600);
-      } else if (a == "--stale") {
-        opt.stale_s = parse_number("--stale", value(), 0.1, 3600);
-      } else if (a == "--clock-warn-ms") {
-        opt.clock_warn_ms = parse_number("--clock-warn-ms", value(), 0, 1e7, "milliseconds");
-      } else if (a == "--json") {
-        opt.json = true;
-      } else if (a == "--participants") {
-        opt.participants = true;
-      } else if (a == "--room") {
-        opt.room_files.emplace_back(value());
-      } else if (a == "--log-level") {
-        opt.log_level = value();
-        if (!dds::parse_log_level(opt.log_level))
-          throw std::invalid_argument("--log-level: unknown level '" + opt.log_level + "'");
-      } else if (const int n = dds::parse_participant_option(argc, argv, i, opt.dds); n > 0) {
-        i += n - 1;
-      } else {
-        throw std::invalid_argument("unknown option '" + std::string(a) + "'");
-      }
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pomnet doctor: %s (see --help)\n", e.what());
-    return 2;
+  {
+    CLI::App app{kDescription, "pomnet doctor"};
+    options::setup(app, "[options]", kNotes);
+    options::add_seconds(app, "--duration", opt.duration_s, "seconds to listen", 0.5, 3600);
+    app.add_option("--room", opt.room_files,
+                   "room description (protobuf text) whose cameras are\n"
+                   "expected; repeat for more rooms. The room is listed\n"
+                   "even when nothing of it is seen.")
+        ->option_text("FILE");
+    app.add_flag("--participants", opt.participants,
+                 "also list every DDS participant discovery found (also\n"
+                 "those that send no heartbeat, e.g. other DDS vendors)\n"
+                 "and the topics and partitions each one writes");
+    options::add_seconds(app, "--stale", opt.stale_s, "a heartbeat older than S seconds is marked STALE", 0.1, 3600);
+    app.add_option("--clock-warn-ms", opt.clock_warn_ms,
+                   "warn about a node whose clock is more than MS off\n"
+                   "this host's (default 10: a quarter of a frame at\n"
+                   "25 frames/s). The offset is the least of (arrival\n"
+                   "time - the heartbeat's send time) over the\n"
+                   "heartbeats heard live (not the one kept by DDS), so\n"
+                   "queueing does not count; it includes the network's\n"
+                   "delay, a fraction of a millisecond on a LAN. Listen\n"
+                   "3 s or more: heartbeats come once a second")
+        ->option_text("MS")
+        ->check(options::number(0, 1e7));
+    app.add_flag("--json", opt.json,
+                 "print the report as one JSON object (nodes with their\n"
+                 "clock offsets and counters; rooms with camera, tag,\n"
+                 "detection and track rates and missing cameras)");
+    app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error, critical or off")
+        ->option_text("L")
+        ->check(options::one_of({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+    dds::add_participant_options(app, opt.dds);
+    if (const auto code = options::parse(app, argc, argv)) return *code;
   }
   dds::init_logging("doctor", *dds::parse_log_level(opt.log_level));
 
@@ -604,7 +581,7 @@ int run_doctor(int argc, char** argv) {
     factory->set_qos(factory_qos);
     std::optional<dds::Participant> created;
     try {
-      created.emplace(opt.dds);
+      created.emplace(opt.dds, dds::ParticipantRole::observer);
     } catch (...) {
       factory_qos.entity_factory().autoenable_created_entities = autoenable;
       factory->set_qos(factory_qos);

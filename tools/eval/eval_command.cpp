@@ -13,15 +13,16 @@
 #include "pomnet/metrics/metrics.hpp"
 #include "pomnet/metrics/report.hpp"
 #include "pomnet/metrics/tracking.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace pomnet::tools {
 namespace {
 
-constexpr const char* kUsage = R"(usage: pomnet eval --truth FILE --estimates FILE [--kind pom|uwb|tracks] [--label NAME]
-                   [--estimates FILE [--kind ...] [--label ...]]... [options]
+constexpr const char* kUsage = R"(--truth FILE --estimates FILE [--kind pom|uwb|tracks] [--label NAME]
+                   [--estimates FILE [--kind ...] [--label ...]]... [options])";
 
-Scores one or more systems against ground truth with the seed paper's metrics
+constexpr const char* kDescription = R"(Scores one or more systems against ground truth with the seed paper's metrics
 (section IV-E: error mean, std, 95 % and 99 % error bounds, the same over the
 inliers, phantom / missing / inaccurate detections) and the CLEAR detection
 metrics (MODA, MODP, precision, recall with Hungarian matching within a
@@ -31,37 +32,9 @@ Tables II and III. Track files (--kind tracks) get a second table: CLEAR MOT
 tracked / lost; previous correspondences kept while within the radius), the ID
 measures IDF1, IDP, IDR (whole trajectories matched one-to-one), and tag-id
 accuracy (matched track-frames whose track wears the person's tag, among those
-wearing one) with its coverage, per radius.
+wearing one) with its coverage, per radius.)";
 
-Systems:
-  --estimates FILE     a system's output; starts a new column. --kind and
-                       --label after it (before the next --estimates) apply to it.
-  --kind pom|uwb|tracks
-                       pom (default): FILE is a detections CSV, matched to the
-                       truth by nearest point (no identity). uwb: FILE is a UWB
-                       log, each truth point takes the reading of its own tag
-                       nearest in time within --uwb-window. tracks: FILE is a
-                       tracks CSV, matched by frame number.
-  --label NAME         the column name (default: the file name).
-
-Options:
-  --truth FILE             ground truth CSV (required)
-  --out-csv FILE           write the pom/uwb table's numbers as CSV (metric,<label>...)
-  --cdf FILE               write the error CDF as SVG: (a) all errors, (b) inliers
-  --inlier-threshold M     inlier / phantom / missing distance, m (default 1.0)
-  --radius M               CLEAR matching radius, m; repeatable (default 0.5 and 1)
-  --uwb-window S           for --kind uwb: max |reading time - frame time|, s (default 0.5)
-  --match frame|time       pom: detection to truth frame by frame number (default)
-                           or by nearest time_ns within --time-tolerance
-  --time-tolerance S       for --match time, s (default 0.02)
-  --min-p P                ignore detections with p below P (default 0: keep all)
-  --include-lost           tracks: score the rows of lost tracks too (default:
-                           confirmed only)
-  --include-tentative      tracks: score the rows of tentative tracks too
-  --tracks-csv FILE        write the tracking table's numbers as CSV
-  --help                   this text
-
-Files (CSV, one header line exactly as below, then one record a line; blank
+constexpr const char* kFiles = R"(Files (CSV, one header line exactly as below, then one record a line; blank
 lines and lines starting with '#' are skipped; no quoting; times UTC ns,
 coordinates room metres):
   ground truth   frame,time_ns,person,tag,x,y
@@ -76,8 +49,7 @@ coordinates room metres):
                  one row per track per frame; tag empty when the track wears
                  none; state tentative, confirmed or lost (empty: confirmed).
 Only frames present in the truth file are scored; detections in other frames
-are counted as ignored.
-)";
+are counted as ignored.)";
 
 enum class Kind { Pom, Uwb, Tracks };
 
@@ -86,12 +58,6 @@ struct System {
   Kind kind = Kind::Pom;
   std::string label;
 };
-
-bool parse_double(const char* s, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s, &end);
-  return end != s && *end == '\0';
-}
 
 std::string stem(const std::string& path) {
   std::string name = path.substr(path.find_last_of('/') + 1);
@@ -115,102 +81,82 @@ bool write_file(const std::string& path, const std::string& text) {
 int run_eval(int argc, char** argv) {
   std::string truth_path, out_csv, cdf_path, tracks_csv;
   std::vector<System> systems;
-  metrics::EvalOptions options;
+  metrics::EvalOptions eval_options;
   metrics::TrackEvalOptions track_options;
   bool radii_given = false;
   Kind default_kind = Kind::Pom;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&](const char*& out) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "pomnet eval: %s needs a value (see --help)\n", argv[i]);
-        return false;
-      }
-      out = argv[++i];
-      return true;
-    };
-    auto number = [&](double& out, double min_value) {
-      const char* v = nullptr;
-      if (!value(v)) return false;
-      if (!parse_double(v, out) || !(out >= min_value)) {
-        std::fprintf(stderr, "pomnet eval: %s: not a number >= %g: '%s'\n", argv[i - 1], min_value, v);
-        return false;
-      }
-      return true;
-    };
-    const char* v = nullptr;
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--truth") {
-      if (!value(v)) return 2;
-      truth_path = v;
-    } else if (a == "--estimates") {
-      if (!value(v)) return 2;
-      systems.push_back(System{v, default_kind, ""});
-    } else if (a == "--kind") {
-      if (!value(v)) return 2;
-      Kind k;
-      if (std::string_view(v) == "pom") {
-        k = Kind::Pom;
-      } else if (std::string_view(v) == "uwb") {
-        k = Kind::Uwb;
-      } else if (std::string_view(v) == "tracks") {
-        k = Kind::Tracks;
-      } else {
-        std::fprintf(stderr, "pomnet eval: --kind must be pom, uwb or tracks, not '%s'\n", v);
-        return 2;
-      }
-      (systems.empty() ? default_kind : systems.back().kind) = k;
-    } else if (a == "--label") {
-      if (!value(v)) return 2;
-      if (systems.empty()) {
-        std::fprintf(stderr, "pomnet eval: --label must follow the --estimates it names\n");
-        return 2;
-      }
-      systems.back().label = v;
-    } else if (a == "--out-csv") {
-      if (!value(v)) return 2;
-      out_csv = v;
-    } else if (a == "--tracks-csv") {
-      if (!value(v)) return 2;
-      tracks_csv = v;
-    } else if (a == "--include-lost") {
-      track_options.include_lost = true;
-    } else if (a == "--include-tentative") {
-      track_options.include_tentative = true;
-    } else if (a == "--cdf") {
-      if (!value(v)) return 2;
-      cdf_path = v;
-    } else if (a == "--inlier-threshold") {
-      if (!number(options.inlier_threshold_m, 1e-9)) return 2;
-    } else if (a == "--radius") {
-      double r = 0;
-      if (!number(r, 1e-9)) return 2;
-      if (!radii_given) options.clear_radii_m.clear();
-      radii_given = true;
-      options.clear_radii_m.push_back(r);
-    } else if (a == "--uwb-window") {
-      if (!number(options.uwb_window_s, 0)) return 2;
-    } else if (a == "--time-tolerance") {
-      if (!number(options.time_tolerance_s, 0)) return 2;
-    } else if (a == "--min-p") {
-      if (!number(options.min_probability, 0)) return 2;
-    } else if (a == "--match") {
-      if (!value(v)) return 2;
-      if (std::string_view(v) == "frame") {
-        options.match = metrics::MatchBy::Frame;
-      } else if (std::string_view(v) == "time") {
-        options.match = metrics::MatchBy::Time;
-      } else {
-        std::fprintf(stderr, "pomnet eval: --match must be frame or time, not '%s'\n", v);
-        return 2;
-      }
-    } else {
-      std::fprintf(stderr, "pomnet eval: unknown option '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-  }
+  CLI::App app{kDescription, "pomnet eval"};
+  options::setup(app, kUsage, kFiles);
+  const std::string sys = "Systems (--kind and --label after an --estimates, before the next, apply to it)";
+  options::add_parsed(app, "--estimates", "FILE", "a system's output; starts a new column",
+                      [&](const std::string& v) {
+                        systems.push_back(System{v, default_kind, ""});
+                        return Status::ok_status();
+                      })
+      ->trigger_on_parse()
+      ->group(sys);
+  options::add_parsed(
+      app, "--kind", "pom|uwb|tracks",
+      "pom (default): FILE is a detections CSV, matched to the\n"
+      "truth by nearest point (no identity). uwb: FILE is a UWB\n"
+      "log, each truth point takes the reading of its own tag\n"
+      "nearest in time within --uwb-window. tracks: FILE is a\n"
+      "tracks CSV, matched by frame number.",
+      [&](const std::string& v) {
+        Kind k;
+        if (v == "pom") k = Kind::Pom;
+        else if (v == "uwb") k = Kind::Uwb;
+        else if (v == "tracks") k = Kind::Tracks;
+        else return Status::error("must be pom, uwb or tracks, not '" + v + "'");
+        (systems.empty() ? default_kind : systems.back().kind) = k;
+        return Status::ok_status();
+      })
+      ->trigger_on_parse()
+      ->group(sys);
+  options::add_parsed(app, "--label", "NAME", "the column name (default: the file name)",
+                      [&](const std::string& v) {
+                        if (systems.empty()) return Status::error("must follow the --estimates it names");
+                        systems.back().label = v;
+                        return Status::ok_status();
+                      })
+      ->trigger_on_parse()
+      ->group(sys);
+  app.add_option("--truth", truth_path, "ground truth CSV (required)")->option_text("FILE");
+  app.add_option("--out-csv", out_csv, "write the pom/uwb table's numbers as CSV (metric,<label>...)")
+      ->option_text("FILE");
+  app.add_option("--cdf", cdf_path, "write the error CDF as SVG: (a) all errors, (b) inliers")->option_text("FILE");
+  app.add_option("--inlier-threshold", eval_options.inlier_threshold_m, "inlier / phantom / missing distance, m")
+      ->option_text("M")
+      ->check(options::positive());
+  options::add_parsed(app, "--radius", "M", "CLEAR matching radius, m; repeatable (default 0.5 and 1)",
+                      [&](const std::string& v) {
+                        std::string t = v;
+                        if (auto e = options::positive()(t); !e.empty()) return Status::error(e);
+                        if (!radii_given) eval_options.clear_radii_m.clear();
+                        radii_given = true;
+                        eval_options.clear_radii_m.push_back(std::stod(v));
+                        return Status::ok_status();
+                      })
+      ->trigger_on_parse();
+  app.add_option("--uwb-window", eval_options.uwb_window_s, "for --kind uwb: max |reading time - frame time|, s")
+      ->option_text("S")
+      ->check(options::non_negative());
+  options::add_choice(app, "--match", eval_options.match,
+                      {{"frame", metrics::MatchBy::Frame}, {"time", metrics::MatchBy::Time}},
+                      "pom: detection to truth frame by frame number\n"
+                      "or by nearest time_ns within --time-tolerance");
+  app.add_option("--time-tolerance", eval_options.time_tolerance_s, "for --match time, s")
+      ->option_text("S")
+      ->check(options::non_negative());
+  app.add_option("--min-p", eval_options.min_probability, "ignore detections with p below P (0: keep all)")
+      ->option_text("P")
+      ->check(options::non_negative());
+  app.add_flag("--include-lost", track_options.include_lost,
+               "tracks: score the rows of lost tracks too (default: confirmed only)");
+  app.add_flag("--include-tentative", track_options.include_tentative,
+               "tracks: score the rows of tentative tracks too");
+  app.add_option("--tracks-csv", tracks_csv, "write the tracking table's numbers as CSV")->option_text("FILE");
+  if (const auto code = options::parse(app, argc, argv)) return *code;
   if (truth_path.empty() || systems.empty()) {
     std::fprintf(stderr, "pomnet eval: --truth and at least one --estimates are required (see --help)\n");
     return 2;
@@ -232,7 +178,7 @@ int run_eval(int argc, char** argv) {
     std::fprintf(stderr, "pomnet eval: %s\n", truth.error().c_str());
     return 1;
   }
-  track_options.radii_m = options.clear_radii_m;
+  track_options.radii_m = eval_options.clear_radii_m;
   std::vector<metrics::Evaluation> results;
   std::vector<metrics::TrackEvaluation> track_results;
   for (const auto& s : systems) {
@@ -264,14 +210,14 @@ int run_eval(int argc, char** argv) {
         std::fprintf(stderr, "pomnet eval: %s\n", log.error().c_str());
         return 1;
       }
-      r = metrics::evaluate_uwb(*truth, *log, options);
+      r = metrics::evaluate_uwb(*truth, *log, eval_options);
     } else {
       auto dets = metrics::read_detections_file(s.path);
       if (!dets) {
         std::fprintf(stderr, "pomnet eval: %s\n", dets.error().c_str());
         return 1;
       }
-      r = metrics::evaluate_detections(*truth, *dets, options);
+      r = metrics::evaluate_detections(*truth, *dets, eval_options);
     }
     if (!r) {
       std::fprintf(stderr, "pomnet eval: %s: %s\n", s.path.c_str(), r.error().c_str());
@@ -291,7 +237,7 @@ int run_eval(int argc, char** argv) {
   }
   if (!out_csv.empty() && !write_file(out_csv, metrics::format_csv(results))) return 1;
   if (!cdf_path.empty() &&
-      !write_file(cdf_path, metrics::cdf_svg(results, options.inlier_threshold_m))) {
+      !write_file(cdf_path, metrics::cdf_svg(results, eval_options.inlier_threshold_m))) {
     return 1;
   }
   if (!tracks_csv.empty() && !write_file(tracks_csv, metrics::format_tracks_csv(track_results))) return 1;

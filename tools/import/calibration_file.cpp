@@ -1,11 +1,19 @@
 #include "calibration_file.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <initializer_list>
 #include <opencv2/calib3d.hpp>
 #include <sstream>
+#include <string>
 
 namespace pomnet::tools {
 namespace {
@@ -34,6 +42,15 @@ class FileReader {
     Numbers out;
     if (n.isMap()) {
       if (n["data"].isNone()) return bad(key, "a map without the \"data\" of an OpenCV matrix");
+      // OpenCV allocates rows x cols before it reads the data: a matrix
+      // claiming more elements than its data holds would make a few bytes
+      // of file ask for gigabytes. Each element takes at least one number.
+      const cv::FileNode rows = n["rows"], cols = n["cols"];
+      if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 0 ||
+          static_cast<int>(cols) < 0 ||
+          static_cast<double>(static_cast<int>(rows)) * static_cast<int>(cols) >
+              static_cast<double>(n["data"].size()))
+        return bad(key, "an OpenCV matrix whose rows x cols does not match its data");
       cv::Mat m;
       try {
         n >> m;
@@ -146,16 +163,78 @@ Status take(std::string& source, const std::string& path, const char* what) {
   return Status::ok_status();
 }
 
+// OpenCV 4.6's FileStorage parsers dereference null on some malformed files
+// (an XML attribute without a quoted value; found by
+// tests/calibrate/fuzz_calibration.cpp), which would end pomnet import with
+// a segfault. So a file is parsed first in a child process, with the default
+// action for the crash signals, and only one that did not crash it there is
+// parsed here.
+Status parse_in_child_first(const std::string& path) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return Status::ok_status();  // no child to spare: parse here
+  if (pid == 0) {
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
+    int code = 1;
+    try {
+      cv::FileStorage fs(path, cv::FileStorage::READ);
+      code = fs.isOpened() ? 0 : 1;
+    } catch (...) {
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return Status::ok_status();
+  }
+  if (WIFSIGNALED(status))
+    return Status::error(
+        path +
+        ": not a calibration file OpenCV can read (YAML, XML or JSON): its parser crashed on "
+        "it (signal " +
+        std::to_string(WTERMSIG(status)) + ")");
+  return Status::ok_status();
+}
+
 Status read_one(const std::string& path, Calibration& cal, Sources& from) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     return Status::error(path + ": cannot open the calibration file");
+  // YAML, XML and JSON are text: OpenCV 4.6's parsers dereference null on a
+  // NUL byte (found by tests/calibrate/fuzz_calibration.cpp), so a file with
+  // one, or one too big to be a calibration, never reaches them.
+  {
+    constexpr std::uintmax_t kMaxBytes = 16u << 20;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec || size > kMaxBytes)
+      return Status::error(path + ": not a calibration file (" +
+                           (ec ? ec.message() : std::to_string(size) + " bytes, more than 16 MB") +
+                           ")");
+    // stdio, not an ifstream: g++ 12 warns (-Wnull-dereference) inside
+    // libstdc++'s streambuf for an ifstream read here.
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    std::FILE* in = std::fopen(path.c_str(), "rb");
+    const bool read = in != nullptr && std::fread(bytes.data(), 1, bytes.size(), in) == bytes.size();
+    if (in != nullptr) std::fclose(in);
+    if (!read) return Status::error(path + ": cannot read the calibration file");
+    if (const auto nul = bytes.find('\0'); nul != std::string::npos)
+      return Status::error(
+          path +
+          ": not a calibration file OpenCV can read (YAML, XML or JSON): a NUL byte at byte " +
+          std::to_string(nul));
+  }
+  if (Status s = parse_in_child_first(path); !s) return s;
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
     return Status::error(path +
                          ": not a calibration file OpenCV can read (YAML, XML or JSON): " + e.msg);
+  } catch (const std::exception& e) {
+    // OpenCV's parsers also let standard exceptions out (std::length_error
+    // on a malformed string; found by tests/calibrate/fuzz_calibration.cpp).
+    return Status::error(
+        path + ": not a calibration file OpenCV can read (YAML, XML or JSON): " + e.what());
   }
   if (!fs.isOpened() || !fs.root().isMap())
     return Status::error(path + ": not a calibration file OpenCV can read (YAML, XML or JSON)");
@@ -247,8 +326,17 @@ Status read_one(const std::string& path, Calibration& cal, Sources& from) {
 Result<Calibration> read_calibration(const std::vector<std::string>& paths) {
   Calibration cal;
   Sources from;
-  for (const auto& path : paths)
-    if (Status s = read_one(path, cal, from); !s) return s;
+  for (const auto& path : paths) {
+    // Reading the nodes of a parsed file may throw too (cv::Exception on a
+    // node of an unexpected type): one seam turns it into an error.
+    Status s;
+    try {
+      s = read_one(path, cal, from);
+    } catch (const std::exception& e) {
+      s = Status::error(path + ": not a calibration file OpenCV can read: " + e.what());
+    }
+    if (!s) return s;
+  }
   if (cal.distortion && !cal.K)
     return Status::error(from.distortion +
                          ": gives a distortion but no file gives the camera matrix it belongs to");

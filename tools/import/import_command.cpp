@@ -19,61 +19,24 @@
 #include "pomnet/config/room.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/pom_file.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/tools/commands.hpp"
 #include "pomnet/tools/room_edit.hpp"
 
 namespace pomnet::tools {
 namespace {
 
-constexpr const char* kHelp = R"(usage: pomnet import --room ROOM.textproto --write-pom OUT.pom [options]
+constexpr const char* kUsage = R"(--room ROOM.textproto --write-pom OUT.pom [options]
        pomnet import --pom FILE.pom [--room ROOM.textproto]
-       pomnet import --calibration FILE [--calibration FILE2] --room ROOM.textproto --camera ID [options]
+       pomnet import --calibration FILE [--calibration FILE2] --room ROOM.textproto --camera ID [options])";
 
-Converts between pomnet room descriptions and the original POM program's
+constexpr const char* kDescription = R"(Converts between pomnet room descriptions and the original POM program's
 .pom configuration format, and reads calibrations made by other tools into a
-camera of a room.
+camera of a room.)";
 
-  --room FILE               room description (protobuf text format)
-  --write-pom FILE          write the room's POM rectangles (computed from the
-                            calibration and person model) and solver parameters
-                            as a .pom file the original program reads
-  --input-view-format F     INPUT_VIEW_FORMAT of the written file
-                            (default view-f%f-c%c.png)
-  --result-format F         RESULT_FORMAT (default proba-f%f.dat)
-  --result-view-format F    RESULT_VIEW_FORMAT (default: none)
-  --process FIRST COUNT     PROCESS line of the written file (default: none)
-  --pom FILE                read a .pom file and print a summary; with --room,
-                            also compare its rectangles with the room's
-
-  --calibration FILE        an OpenCV FileStorage calibration (YAML, XML or
-                            JSON) to write into camera ID of --room; give it
-                            twice for a pair of files, e.g. EPFL / Wildtrack's
-                            intr_<cam>.xml (intrinsics) + extr_<cam>.xml (pose).
-                            Keys read (top level, first alias found):
-                              camera_matrix | cameraMatrix | K      3x3
-                              distortion_coefficients | distCoeffs |
-                                dist_coeffs | D | dist              OpenCV order
-                              rvec (Rodrigues) | R (3x3), with tvec | t | T:
-                                room -> camera, as cv::solvePnP gives
-                              image_width + image_height | width + height
-                            as OpenCV matrices, nested or flat lists, or
-                            strings of numbers. What the files give replaces
-                            the camera's; the rest is kept (a camera matrix
-                            without distortion clears the distortion).
-  --camera ID               the camera to change; its block must exist
-  --unit mm|cm|m            unit of the files' translation (default m); it is
-                            scaled to metres (Wildtrack's tvec is in cm)
-  --image-size WxH          the calibrated image size, when the files do not
-                            give it (default: the camera's image_width/height)
-  --dry-run                 print the changed camera, do not write the room
-  The room file is rewritten (protobuf text format) only when the changed room
-  validates; comments and layout are not kept: the previous file stays as
-  ROOM.textproto.bak.
-
-  -h, --help                this text
-
-Exit codes: 0 done, 1 bad input (the message names file and line or key), 2 bad usage.
-)";
+constexpr const char* kNotes = R"(With --calibration, the room file is rewritten (protobuf text format) only
+when the changed room validates; comments and layout are not kept: the
+previous file stays as ROOM.textproto.bak.)";
 
 struct Options {
   std::string room;
@@ -93,13 +56,6 @@ struct Options {
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "pomnet import: %s (see --help)\n", message.c_str());
   return 2;
-}
-
-std::optional<int> to_int(const char* s) {
-  char* end = nullptr;
-  const long v = std::strtol(s, &end, 10);
-  if (end == s || *end != '\0') return std::nullopt;
-  return static_cast<int>(v);
 }
 
 PomFile room_to_pom(const config::Room& room, const Options& options) {
@@ -270,72 +226,106 @@ int run(const Options& options) {
 }  // namespace
 
 int run_import(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    }
-    const bool takes_value = arg == "--room" || arg == "--write-pom" || arg == "--pom" ||
-                             arg == "--input-view-format" || arg == "--result-format" ||
-                             arg == "--result-view-format" || arg == "--calibration" ||
-                             arg == "--camera" || arg == "--unit" || arg == "--image-size";
-    if (takes_value) {
-      if (i + 1 >= argc) return usage_error(std::string(arg) + " needs a value");
-      const char* v = argv[++i];
-      if (arg == "--room") options.room = v;
-      if (arg == "--write-pom") options.write_pom = v;
-      if (arg == "--pom") options.pom = v;
-      if (arg == "--input-view-format") options.input_view_format = v;
-      if (arg == "--result-format") options.result_format = v;
-      if (arg == "--result-view-format") options.result_view_format = v;
-      if (arg == "--calibration") options.calibration.emplace_back(v);
-      if (arg == "--camera") options.camera = v;
-      if (arg == "--unit") {
-        const std::string_view u = v;
-        options.unit = u == "m" ? 1 : u == "cm" ? 0.01 : u == "mm" ? 0.001 : 0;
-        if (options.unit == 0) return usage_error("--unit is mm, cm or m, got '" + std::string(u) + "'");
-      }
-      if (arg == "--image-size") {
-        const std::string sz = v;
-        const auto x = sz.find_first_of("xX");
-        const auto w = x == std::string::npos ? std::nullopt : to_int(sz.substr(0, x).c_str());
-        const auto h = x == std::string::npos ? std::nullopt : to_int(sz.substr(x + 1).c_str());
-        if (!w || !h || *w <= 0 || *h <= 0)
-          return usage_error("--image-size needs WxH, e.g. 1920x1080, got '" + sz + "'");
-        options.image_size = std::pair{*w, *h};
-      }
-    } else if (arg == "--dry-run") {
-      options.dry_run = true;
-    } else if (arg == "--process") {
-      if (i + 2 >= argc) return usage_error("--process needs FIRST and COUNT");
-      const auto first = to_int(argv[++i]);
-      const auto count = to_int(argv[++i]);
-      if (!first || !count || *count < 0) return usage_error("--process needs two integers");
-      options.process = PomProcess{*first, *count};
-    } else {
-      return usage_error("unknown option '" + std::string(arg) + "'");
-    }
-  }
+  Options opts;
+  CLI::App app{kDescription, "pomnet import"};
+  options::setup(app, kUsage, kNotes);
+  const std::string pom = ".pom files";
+  app.add_option("--room", opts.room, "room description (protobuf text format)")->option_text("FILE");
+  app.add_option("--write-pom", opts.write_pom,
+                 "write the room's POM rectangles (computed from the\n"
+                 "calibration and person model) and solver parameters\n"
+                 "as a .pom file the original program reads")
+      ->option_text("FILE")
+      ->group(pom);
+  app.add_option("--input-view-format", opts.input_view_format, "INPUT_VIEW_FORMAT of the written file")
+      ->option_text("F")
+      ->group(pom);
+  app.add_option("--result-format", opts.result_format, "RESULT_FORMAT")->option_text("F")->group(pom);
+  app.add_option("--result-view-format", opts.result_view_format, "RESULT_VIEW_FORMAT (default: none)")
+      ->option_text("F")
+      ->group(pom);
+  app.add_option_function<std::vector<std::string>>(
+         "--process",
+         [&opts](const std::vector<std::string>& v) {
+           std::string first = v.at(0), count = v.at(1);
+           if (!options::whole(INT32_MIN, INT32_MAX)(first).empty() || !options::whole(0, INT32_MAX)(count).empty())
+             throw CLI::ValidationError("--process", "needs two integers FIRST COUNT (COUNT >= 0)");
+           opts.process = PomProcess{std::stoi(v[0]), std::stoi(v[1])};
+         },
+         "PROCESS line of the written file (default: none)")
+      ->expected(2)
+      ->option_text("FIRST COUNT")
+      ->group(pom);
+  app.add_option("--pom", opts.pom,
+                 "read a .pom file and print a summary; with --room,\n"
+                 "also compare its rectangles with the room's")
+      ->option_text("FILE")
+      ->group(pom);
+  const std::string cal = "Calibrations";
+  app.add_option("--calibration", opts.calibration,
+                 "an OpenCV FileStorage calibration (YAML, XML or\n"
+                 "JSON) to write into camera ID of --room; give it\n"
+                 "twice for a pair of files, e.g. EPFL / Wildtrack's\n"
+                 "intr_<cam>.xml (intrinsics) + extr_<cam>.xml (pose).\n"
+                 "Keys read (top level, first alias found):\n"
+                 "  camera_matrix | cameraMatrix | K      3x3\n"
+                 "  distortion_coefficients | distCoeffs |\n"
+                 "    dist_coeffs | D | dist              OpenCV order\n"
+                 "  rvec (Rodrigues) | R (3x3), with tvec | t | T:\n"
+                 "    room -> camera, as cv::solvePnP gives\n"
+                 "  image_width + image_height | width + height\n"
+                 "as OpenCV matrices, nested or flat lists, or\n"
+                 "strings of numbers. What the files give replaces\n"
+                 "the camera's; the rest is kept (a camera matrix\n"
+                 "without distortion clears the distortion).")
+      ->option_text("FILE")
+      ->group(cal);
+  app.add_option("--camera", opts.camera, "the camera to change; its block must exist")
+      ->option_text("ID")
+      ->group(cal);
+  options::add_parsed(
+      app, "--unit", "mm|cm|m",
+      "unit of the files' translation; it is\nscaled to metres (Wildtrack's tvec is in cm)",
+      [&opts](const std::string& u) {
+        opts.unit = u == "m" ? 1 : u == "cm" ? 0.01 : u == "mm" ? 0.001 : 0;
+        if (opts.unit == 0) return Status::error("is mm, cm or m, got '" + u + "'");
+        return Status::ok_status();
+      },
+      "m")
+      ->group(cal);
+  options::add_parsed(app, "--image-size", "WxH",
+                      "the calibrated image size, when the files do not\n"
+                      "give it (default: the camera's image_width/height)",
+                      [&opts](const std::string& sz) {
+                        const auto x = sz.find_first_of("xX");
+                        std::string w = sz.substr(0, x), h = x == std::string::npos ? "" : sz.substr(x + 1);
+                        if (x == std::string::npos || !options::whole(1, 1000000)(w).empty() ||
+                            !options::whole(1, 1000000)(h).empty())
+                          return Status::error("needs WxH, e.g. 1920x1080, got '" + sz + "'");
+                        opts.image_size = std::pair{std::stoi(w), std::stoi(h)};
+                        return Status::ok_status();
+                      })
+      ->group(cal);
+  app.add_flag("--dry-run", opts.dry_run, "print the changed camera, do not write the room")->group(cal);
+  if (const auto code = options::parse(app, argc, argv)) return *code;
   const int modes =
-      !options.pom.empty() + !options.write_pom.empty() + !options.calibration.empty();
+      !opts.pom.empty() + !opts.write_pom.empty() + !opts.calibration.empty();
   if (modes != 1) return usage_error("give exactly one of --write-pom, --pom and --calibration");
-  if (!options.calibration.empty()) {
-    if (options.calibration.size() > 2)
+  if (!opts.calibration.empty()) {
+    if (opts.calibration.size() > 2)
       return usage_error("--calibration at most twice (intrinsics + extrinsics)");
-    if (options.room.empty()) return usage_error("--calibration needs --room");
-    if (options.camera.empty()) return usage_error("--calibration needs --camera");
-  } else if (!options.camera.empty() || options.unit != 1 || options.image_size ||
-             options.dry_run) {
+    if (opts.room.empty()) return usage_error("--calibration needs --room");
+    if (opts.camera.empty()) return usage_error("--calibration needs --camera");
+  } else if (!opts.camera.empty() || opts.unit != 1 || opts.image_size ||
+             opts.dry_run) {
     return usage_error("--camera, --unit, --image-size and --dry-run go with --calibration");
   }
   // Nothing may escape as an exception (an abort, exit 134): say what failed.
   try {
-    return run(options);
+    return run(opts);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pomnet import: %s: %s\n",
-                 options.room.empty() ? options.pom.c_str() : options.room.c_str(), e.what());
+                 opts.room.empty() ? opts.pom.c_str() : opts.room.c_str(), e.what());
     return 1;
   }
 }

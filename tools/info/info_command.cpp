@@ -3,21 +3,21 @@
 #include <ctime>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "pomnet/mcap/mcap.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/tools/commands.hpp"
 
 namespace pomnet::tools {
 namespace {
 
-constexpr const char* kHelp =
-    "usage: pomnet info FILE.mcap...\n"
+constexpr const char* kDescription =
     "Prints duration, start and end, per channel the topic, type, room, message\n"
     "count, rate and size; file size and compression; whether the file is complete\n"
     "(summary present) or was recovered (no summary: a killed recorder). Validates\n"
     "CRCs and record lengths; a corrupt file gives a clear error and exit 1.\n"
-    "The file is read chunk by chunk: memory stays bounded whatever its size.\n"
-    "  -h, --help   this text\n";
+    "The file is read chunk by chunk: memory stays bounded whatever its size.";
 
 std::string utc(std::uint64_t ns) {
   const std::time_t t = static_cast<std::time_t>(ns / 1'000'000'000ull);
@@ -91,25 +91,19 @@ int info_one(const std::string& path) {
 }  // namespace
 
 int run_info(int argc, char** argv) {
-  if (argc < 2) {
+  std::vector<std::string> files;
+  CLI::App app{kDescription, "pomnet info"};
+  options::setup(app, "FILE.mcap...");
+  app.add_option("files", files, "MCAP recordings")->option_text("FILE.mcap...");
+  if (const auto code = options::parse(app, argc, argv)) return *code;
+  if (files.empty()) {
     std::fprintf(stderr, "pomnet info: no file given (see pomnet info --help)\n");
-    return 2;
+    return kExitUsage;
   }
-  int rc = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::printf("%s", kHelp);
-      return 0;
-    }
-    if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "pomnet info: unknown option \"%s\" (see pomnet info --help)\n", a.c_str());
-      return 2;
-    }
-  }
-  for (int i = 1; i < argc; ++i) {
-    if (i > 1) std::printf("\n");
-    if (info_one(argv[i]) != 0) rc = 1;
+  int rc = kExitOk;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (i > 0) std::printf("\n");
+    if (info_one(files[i]) != 0) rc = kExitRuntime;
   }
   return rc;
 }

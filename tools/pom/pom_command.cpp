@@ -1,5 +1,6 @@
 // pomnet pom FILE.pom: runs the POM solver on a reference-format configuration
 // and its PNG views, writing the same files as the original `pom` program.
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "pomnet/pom/solver.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/pom_file.hpp"
 #include "pomnet/tools/commands.hpp"
 
@@ -22,9 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kUsage =
-    "usage: pomnet pom FILE.pom [options]\n"
-    "\n"
+constexpr const char* kDescription =
     "Runs the Probabilistic Occupancy Map on a reference-format .pom file, as the\n"
     "original POM program does: for every PROCESS line, reads each frame's views\n"
     "(INPUT_VIEW_FORMAT, one PNG per camera, a pixel's value (R+G+B)/(3*255), grey levels\n"
@@ -34,33 +34,19 @@ constexpr const char* kUsage =
     "CONVERGENCE_VIEW_FORMAT (the same at every iteration) when the file sets them.\n"
     "In formats %c is the camera, %f the frame, %i the iteration. Relative paths are\n"
     "taken from the .pom file's directory (see --base-dir). A view that is missing or\n"
-    "unreadable means that camera is missing for that frame (said on stderr).\n"
-    "\n"
-    "options:\n"
-    "  --solver naive|fast         solver implementation (default fast); same answers\n"
-    "  --threads N                 solve cameras on up to N threads (default 1)\n"
-    "  --no-simd                   fast solver: use the portable kernels, not the AVX-512 ones\n"
-    "  --frames FIRST:COUNT        process these frames instead of the file's PROCESS lines\n"
-    "  --base-dir DIR              resolve relative paths from DIR (default: the .pom file's directory)\n"
-    "  --input-view-format F       override INPUT_VIEW_FORMAT\n"
-    "  --result-format F           override RESULT_FORMAT ('' writes no result files)\n"
-    "  --result-view-format F      override RESULT_VIEW_FORMAT ('' writes no result views)\n"
-    "  --convergence-view-format F override CONVERGENCE_VIEW_FORMAT ('' writes none)\n"
-    "  --proba-ignored P           override PROBA_IGNORED\n"
-    "  --max-iterations N          override MAX_NB_SOLVER_ITERATIONS\n"
-    "  --quiet                     print nothing on stdout (errors still go to stderr)\n"
-    "  -h, --help                  show this help\n"
-    "\n"
+    "unreadable means that camera is missing for that frame (said on stderr).";
+
+constexpr const char* kDefaults =
     "Parameters not set in the file take the original's defaults: PRIOR 0.01,\n"
     "SIGMA_IMAGE_DENSITY 0.01, SMOOTHING_COEFFICIENT 0.8, MAX_NB_SOLVER_ITERATIONS 100,\n"
-    "ERROR_MAX 1e-4, NB_STABLE_ERROR_FOR_CONVERGENCE 5, PROBA_IGNORED 1.0.\n"
-    "Exit status: 0 on success, 1 on a bad file or failed write, 2 on bad usage.\n";
+    "ERROR_MAX 1e-4, NB_STABLE_ERROR_FOR_CONVERGENCE 5, PROBA_IGNORED 1.0.";
 
 struct Options {
   std::string pom_path;
   pom::SolverKind solver = pom::SolverKind::fast;
   int threads = 1;
   bool simd = true;
+  pom::KernelTarget kernels = pom::KernelTarget::automatic;
   std::optional<PomProcess> frames;
   std::optional<std::string> base_dir;
   std::optional<std::string> input_view_format, result_format, result_view_format, convergence_view_format;
@@ -69,86 +55,76 @@ struct Options {
   bool quiet = false;
 };
 
-int usage_error(const std::string& message) {
-  std::fprintf(stderr, "pomnet pom: %s\n(see pomnet pom --help)\n", message.c_str());
-  return 2;
-}
-
-bool parse_int_arg(std::string_view s, int& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  const std::string str(s);
-  const long v = std::strtol(str.c_str(), &end, 10);
-  if (*end != '\0' || v < -2147483647L || v > 2147483647L) return false;
-  out = static_cast<int>(v);
-  return true;
-}
-
-// Returns -1 when parsing succeeded, else the exit code.
-int parse_args(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&](std::string& out) -> bool {
-      if (i + 1 >= argc) return false;
-      out = argv[++i];
-      return true;
+// Nothing: go on; otherwise the exit code.
+std::optional<int> parse_args(int argc, char** argv, Options& o) {
+  CLI::App app{kDescription, "pomnet pom"};
+  options::setup(app, "FILE.pom [options]", kDefaults);
+  app.add_option("pom", o.pom_path, "the reference-format .pom file")->option_text("FILE.pom")->required();
+  options::add_choice(app, "--solver", o.solver, {{"naive", pom::SolverKind::naive}, {"fast", pom::SolverKind::fast}},
+                      "solver implementation; same answers");
+  app.add_option("--threads", o.threads, "solve cameras on up to N threads")->option_text("N")->check(options::whole(1, 256));
+  app.add_flag_callback("--no-simd", [&o] { o.simd = false; },
+                        "fast solver: use the portable kernels (same as --kernels scalar)");
+  options::add_parsed(app, "--kernels", "auto|avx512|avx2|neon|sve|scalar",
+                      "fast solver: which vector kernels (this CPU runs: auto, " +
+                          pom::available_kernel_target_names() + ")",
+                      [&o](const std::string& v) {
+                        auto k = pom::parse_kernel_target(v);
+                        if (!k) return k.status();
+                        o.kernels = *k;
+                        return Status::ok_status();
+                      },
+                      "auto");
+  options::add_parsed(app, "--frames", "FIRST:COUNT",
+                      "process these frames instead of the file's PROCESS lines (default: the PROCESS lines)",
+                      [&o](const std::string& v) {
+                        const auto colon = v.find(':');
+                        std::string first = v.substr(0, colon), count = colon == std::string::npos ? "" : v.substr(colon + 1);
+                        if (colon == std::string::npos || !options::whole(INT32_MIN, INT32_MAX)(first).empty() ||
+                            !options::whole(0, INT32_MAX)(count).empty())
+                          return Status::error("needs FIRST:COUNT, e.g. 160:10");
+                        o.frames = PomProcess{std::stoi(first), std::stoi(count)};
+                        return Status::ok_status();
+                      });
+  options::add_parsed(app, "--base-dir", "DIR", "resolve relative paths from DIR (default: the .pom file's directory)",
+                      [&o](const std::string& v) {
+                        o.base_dir = v;
+                        return Status::ok_status();
+                      });
+  const auto format = [](std::optional<std::string>& target) {
+    return [&target](const std::string& v) {
+      if (Status s = check_pom_format(v); !s) return s;
+      target = v;
+      return Status::ok_status();
     };
-    std::string v;
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--solver") {
-      if (!value(v)) return usage_error("--solver needs a value");
-      auto k = pom::parse_solver_kind(v);
-      if (!k) return usage_error(k.error());
-      o.solver = *k;
-    } else if (a == "--threads") {
-      if (!value(v) || !parse_int_arg(v, o.threads) || o.threads < 1 || o.threads > 256) {
-        return usage_error("--threads needs an integer from 1 to 256");
-      }
-    } else if (a == "--no-simd") {
-      o.simd = false;
-    } else if (a == "--frames") {
-      PomProcess p;
-      const auto colon = value(v) ? v.find(':') : std::string::npos;
-      if (colon == std::string::npos || !parse_int_arg(std::string_view(v).substr(0, colon), p.first_frame) ||
-          !parse_int_arg(std::string_view(v).substr(colon + 1), p.nb_frames) || p.nb_frames < 0) {
-        return usage_error("--frames needs FIRST:COUNT, e.g. 160:10");
-      }
-      o.frames = p;
-    } else if (a == "--base-dir") {
-      if (!value(v)) return usage_error("--base-dir needs a directory");
-      o.base_dir = v;
-    } else if (a == "--input-view-format" || a == "--result-format" || a == "--result-view-format" ||
-               a == "--convergence-view-format") {
-      if (!value(v)) return usage_error(std::string(a) + " needs a format (may be '')");
-      if (Status s = check_pom_format(v); !s) return usage_error(std::string(a) + ": " + s.message);
-      (a == "--input-view-format"    ? o.input_view_format
-       : a == "--result-format"      ? o.result_format
-       : a == "--result-view-format" ? o.result_view_format
-                                     : o.convergence_view_format) = v;
-    } else if (a == "--proba-ignored") {
-      char* end = nullptr;
-      if (!value(v)) return usage_error("--proba-ignored needs a number");
-      const double p = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || v.empty() || !(p == p)) return usage_error("--proba-ignored needs a number");
-      o.proba_ignored = p;
-    } else if (a == "--max-iterations") {
-      int n = 0;
-      if (!value(v) || !parse_int_arg(v, n) || n < 1) return usage_error("--max-iterations needs a positive integer");
-      o.max_iterations = n;
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage_error("unknown option '" + std::string(a) + "'");
-    } else if (o.pom_path.empty()) {
-      o.pom_path = a;
-    } else {
-      return usage_error("more than one .pom file given ('" + o.pom_path + "', '" + std::string(a) + "')");
-    }
-  }
-  if (o.pom_path.empty()) return usage_error("no .pom file given");
-  return -1;
+  };
+  options::add_parsed(app, "--input-view-format", "F", "override INPUT_VIEW_FORMAT (default: the file's)",
+                      format(o.input_view_format));
+  options::add_parsed(app, "--result-format", "F", "override RESULT_FORMAT ('' writes no result files; default: the file's)",
+                      format(o.result_format));
+  options::add_parsed(app, "--result-view-format", "F",
+                      "override RESULT_VIEW_FORMAT ('' writes no result views; default: the file's)",
+                      format(o.result_view_format));
+  options::add_parsed(app, "--convergence-view-format", "F",
+                      "override CONVERGENCE_VIEW_FORMAT ('' writes none; default: the file's)",
+                      format(o.convergence_view_format));
+  options::add_parsed(app, "--proba-ignored", "P", "override PROBA_IGNORED (default: the file's, else 1.0)",
+                      [&o](const std::string& v) {
+                        std::string t = v;
+                        if (auto e = options::number(-1e300, 1e300)(t); !e.empty()) return Status::error("needs a number, not '" + v + "'");
+                        o.proba_ignored = std::stod(v);
+                        return Status::ok_status();
+                      });
+  options::add_parsed(app, "--max-iterations", "N",
+                      "override MAX_NB_SOLVER_ITERATIONS (default: the file's, else 100)",
+                      [&o](const std::string& v) {
+                        std::string t = v;
+                        if (auto e = options::whole(1, INT32_MAX)(t); !e.empty()) return Status::error(e);
+                        o.max_iterations = std::stoi(v);
+                        return Status::ok_status();
+                      });
+  app.add_flag("--quiet", o.quiet, "print nothing on stdout (errors still go to stderr)");
+  return options::parse(app, argc, argv);
 }
 
 std::string resolve(const fs::path& base, const std::string& name) {
@@ -266,7 +242,7 @@ class ConvergenceWriter final : public pom::IterationObserver {
 
 int run_pom(int argc, char** argv) {
   Options o;
-  if (int rc = parse_args(argc, argv, o); rc >= 0) return rc;
+  if (const auto code = parse_args(argc, argv, o)) return *code;
 
   auto file = read_pom_file(o.pom_path);
   if (!file) {
@@ -309,6 +285,7 @@ int run_pom(int argc, char** argv) {
   so.kind = o.solver;
   so.threads = o.threads;
   so.allow_simd = o.simd;
+  so.kernels = o.kernels;
   auto solver = pom::Solver::create(std::move(geometry), params, so);
   if (!solver) {
     std::fprintf(stderr, "pomnet pom: %s: %s\n", o.pom_path.c_str(), solver.error().c_str());

@@ -1,6 +1,6 @@
 # pomnet record, and what replay and info share with it (pomnet_record_common):
 # the IDL text of each type as its MCAP schema, CDR (de)serialization with the
-# generated PubSubTypes, the topic table, the option parser, and the pure
+# generated PubSubTypes, the topic table, and the pure
 # playback parts (time specs, playback clock, lateness histogram).
 
 # Each IDL file's text, embedded at build time (reconfigures when one changes).
@@ -15,7 +15,7 @@ endforeach()
 file(WRITE ${_idl_inc}.tmp "${_idl_content}")
 configure_file(${_idl_inc}.tmp ${_idl_inc} COPYONLY)
 
-add_library(pomnet_record_common STATIC record_common.cpp option_parser.cpp playback.cpp)
+add_library(pomnet_record_common STATIC record_common.cpp playback.cpp)
 target_include_directories(pomnet_record_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pomnet_record_common PUBLIC pomnet::dds pomnet::mcap PRIVATE pomnet_warnings)
@@ -23,10 +23,13 @@ target_link_libraries(pomnet_record_common PUBLIC pomnet::dds pomnet::mcap PRIVA
 # The Foxglove schemas (proto/foxglove/*.proto): pomnet_foxglove_proto.
 add_subdirectory(proto)
 
-# OccupancyMap / Detections -> foxglove.Grid / foxglove.SceneUpdate.
+# OccupancyMap / Detections / Tracks / Silhouette -> foxglove.Grid /
+# foxglove.SceneUpdate / foxglove.RawImage; shared by record --foxglove and
+# pomnet view (tools/view).
 add_library(pomnet_record_foxglove STATIC foxglove.cpp)
 target_include_directories(pomnet_record_foxglove PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pomnet_record_foxglove PUBLIC pomnet::idl PRIVATE pomnet_foxglove_proto pomnet_warnings)
+target_link_libraries(pomnet_record_foxglove PUBLIC pomnet::idl PRIVATE pomnet_foxglove_proto pomnet::rle
+  pomnet_warnings)
 
 add_library(pomnet_tool_record STATIC record_command.cpp)
 target_link_libraries(pomnet_tool_record PUBLIC pomnet_tool_headers

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "pomnet/clock.hpp"
@@ -26,7 +27,8 @@
 #include "pomnet/dds/status_reporter.hpp"
 #include "pomnet/mcap/mcap.hpp"
 #include "pomnet/record/foxglove.hpp"
-#include "pomnet/record/option_parser.hpp"
+#include "pomnet/dds/participant_options.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/record/record_common.hpp"
 #include "pomnet/tools/commands.hpp"
 
@@ -58,66 +60,83 @@ std::string default_out() {
   return buf;
 }
 
-using record::OptionParser;
+constexpr const char* kRecordDescription =
+    "Records pomnet DDS topics into MCAP files (schemas: the IDL text, omgidl;\n"
+    "messages: the CDR bytes as sent; log time = receive time, publish time =\n"
+    "the sample's capture/set time). SIGINT/SIGTERM ends the file cleanly.";
 
-// Builds the parser over `o`; --help is generated from the same table.
-OptionParser make_parser(Options& o) {
-  OptionParser p("pomnet record", "[options]",
-                 "Records pomnet DDS topics into MCAP files (schemas: the IDL text, omgidl;\n"
-                 "messages: the CDR bytes as sent; log time = receive time, publish time =\n"
-                 "the sample's capture/set time). SIGINT/SIGTERM ends the file cleanly.");
-  p.text("--out", "FILE.mcap",
-         "output (default pomnet_YYYYmmdd_HHMMSS.mcap); with a split,\nFILE_000.mcap, FILE_001.mcap, ...", o.out);
-  p.value("--topics", "a,b",
-          "topics to record (default all: pomnet/silhouettes,\npomnet/uwb, pomnet/occupancy, pomnet/detections, "
-          "pomnet/status)",
-          [&o](const std::string& v) {
-            o.topics = record::split_list(v);
-            for (const auto& t : o.topics) {
-              bool known = false;
-              for (const auto& info : record::all_topics()) known |= info.topic == t;
-              if (!known) throw std::invalid_argument("--topics: unknown topic \"" + t + "\"");
-            }
-          });
-  p.list("--rooms", "r1,r2|*", "rooms (DDS partitions pomnet.room.<id>) to record (default *)", o.rooms);
-  p.value("--compression", "C", "zstd (default), lz4 or none, per chunk", [&o](const std::string& v) {
-    auto c = mcap::parse_compression(v);
-    if (!c) throw std::invalid_argument("--compression: expected zstd, lz4 or none, got \"" + v + "\"");
-    o.compression = *c;
-  });
-  p.value("--chunk-size", "KB", "uncompressed chunk size (default 4096)", [&o](const std::string& v) {
-    o.chunk_size = static_cast<std::size_t>(record::parse_number("--chunk-size", v, OptionParser::kPositive) * 1024);
-  });
-  p.value("--chunk-duration", "S",
-          "also end a chunk once it holds S seconds of messages (default 1), and\n"
-          "sync the file then: a recorder killed (or a power cut) loses at most\n"
-          "about S seconds; 0 = only by size",
-          [&o](const std::string& v) {
-            const double s = record::parse_number("--chunk-duration", v, OptionParser::kNonNegative);
-            o.chunk_duration_ns = seconds_to_ns(s);
-          });
-  p.value("--split-size", "MB", "start a new file when this one reaches MB", [&o](const std::string& v) {
-    o.split_bytes =
-        static_cast<std::uint64_t>(record::parse_number("--split-size", v, OptionParser::kPositive) * 1024 * 1024);
-  });
-  p.value("--split-duration", "S", "start a new file every S seconds of log time", [&o](const std::string& v) {
-    o.split_ns = seconds_to_ns(record::parse_number("--split-duration", v, OptionParser::kPositive));
-  });
-  p.number("--duration", "S", "stop after S seconds (default: until SIGINT/SIGTERM)", o.duration_s);
-  p.value("--queue-size", "MB",
-          "memory for samples waiting to be written (default 256);\nbeyond it samples are dropped and counted",
-          [&o](const std::string& v) {
-            o.queue_bytes =
-                static_cast<std::size_t>(record::parse_number("--queue-size", v, OptionParser::kPositive) * 1024 * 1024);
-          });
-  p.flag("--foxglove",
-         "also write Foxglove view channels (protobuf): foxglove.Grid on\n" + std::string(record::kGridTopic) +
-             " per occupancy map, foxglove.SceneUpdate on\n" + std::string(record::kSceneTopic) +
-             " per detections (a cylinder and a tag label\nper person), per room",
-         o.foxglove);
-  p.flag("--quiet", "no progress line", o.quiet);
-  p.participant(o.dds);
-  return p;
+// The option table over `o`; --help is generated from it.
+void add_options(CLI::App& app, Options& o) {
+  options::setup(app, "[options]");
+  app.add_option("--out", o.out,
+                 "output (default pomnet_YYYYmmdd_HHMMSS.mcap); with a split,\nFILE_000.mcap, FILE_001.mcap, ...")
+      ->option_text("FILE.mcap");
+  options::add_parsed(app, "--topics", "a,b",
+                      "topics to record (default all: pomnet/silhouettes,\npomnet/uwb, pomnet/occupancy, "
+                      "pomnet/detections, pomnet/status)",
+                      [&o](const std::string& v) {
+                        o.topics = record::split_list(v);
+                        if (o.topics.empty()) return Status::error("empty list");
+                        for (const auto& t : o.topics) {
+                          bool known = false;
+                          for (const auto& info : record::all_topics()) known |= info.topic == t;
+                          if (!known) return Status::error("unknown topic \"" + t + "\"");
+                        }
+                        return Status::ok_status();
+                      });
+  options::add_list(app, "--rooms", "r1,r2|*", o.rooms, "rooms (DDS partitions pomnet.room.<id>) to record");
+  options::add_parsed(
+      app, "--compression", "C", "zstd, lz4 or none, per chunk",
+      [&o](const std::string& v) {
+        auto c = mcap::parse_compression(v);
+        if (!c) return Status::error("expected zstd, lz4 or none, got \"" + v + "\"");
+        o.compression = *c;
+        return Status::ok_status();
+      },
+      "zstd");
+  const auto scaled = [](auto& target, double scale) {
+    return [&target, scale](const std::string& v) {
+      std::string t = v;
+      if (auto e = options::positive()(t); !e.empty()) return Status::error(e);
+      target = static_cast<std::remove_reference_t<decltype(target)>>(std::stod(v) * scale);
+      return Status::ok_status();
+    };
+  };
+  options::add_parsed(app, "--chunk-size", "KB", "uncompressed chunk size", scaled(o.chunk_size, 1024),
+                      std::to_string(o.chunk_size / 1024));
+  options::add_parsed(
+      app, "--chunk-duration", "S",
+      "also end a chunk once it holds S seconds of messages, and\n"
+      "sync the file then: a recorder killed (or a power cut) loses at most\n"
+      "about S seconds; 0 = only by size",
+      [&o](const std::string& v) {
+        auto s = options::seconds_from_text(v);
+        if (!s || *s < 0) return Status::error("expected seconds >= 0, got \"" + v + "\"");
+        o.chunk_duration_ns = seconds_to_ns(*s);
+        return Status::ok_status();
+      },
+      "1");
+  options::add_parsed(app, "--split-size", "MB", "start a new file when this one reaches MB (default: never)",
+                      scaled(o.split_bytes, 1024.0 * 1024.0));
+  options::add_parsed(
+      app, "--split-duration", "S", "start a new file every S seconds of log time (default: never)",
+      [&o](const std::string& v) {
+        auto s = options::seconds_from_text(v);
+        if (!s || !(*s > 0)) return Status::error("expected seconds > 0, got \"" + v + "\"");
+        o.split_ns = seconds_to_ns(*s);
+        return Status::ok_status();
+      });
+  options::add_seconds(app, "--duration", o.duration_s, "stop after S seconds (default: until SIGINT/SIGTERM)",
+                       1e-9, 1e9);
+  options::add_parsed(app, "--queue-size", "MB",
+                      "memory for samples waiting to be written;\nbeyond it samples are dropped and counted",
+                      scaled(o.queue_bytes, 1024.0 * 1024.0), std::to_string(o.queue_bytes >> 20));
+  app.add_flag("--foxglove", o.foxglove,
+               "also write Foxglove view channels (protobuf): foxglove.Grid on\n" + std::string(record::kGridTopic) +
+                   " per occupancy map, foxglove.SceneUpdate on\n" + std::string(record::kSceneTopic) +
+                   " per detections (a cylinder and a tag label\nper person), per room");
+  app.add_flag("--quiet", o.quiet, "no progress line");
+  dds::add_participant_options(app, o.dds);
 }
 
 struct Item {
@@ -320,9 +339,7 @@ template <typename T>
 std::unique_ptr<dds::ReaderBase> subscribe(dds::Participant& participant, const Options& o, Queue& queue,
                                            Counters& counters) {
   const record::TopicInfo* info = &topic_info(dds::TopicTraits<T>::topic);
-  dds::ReaderOptions ro;
-  if (info->qos != dds::QosClass::kStatus) ro.partitions = dds::partitions_for_rooms(o.rooms);
-  return std::make_unique<dds::Reader<T>>(participant, ro, [info, &queue, &counters](const T& sample) {
+  return record::subscribe_topic<T>(participant, o.rooms, [info, &queue, &counters](const T& sample) {
     const auto now = static_cast<std::uint64_t>(SystemClock::instance().now_ns());
     Item item{info, record::sample_room(sample), now, static_cast<std::uint64_t>(record::sample_time(sample)),
               record::to_cdr(sample)};
@@ -344,25 +361,23 @@ std::string host_name() {
 }  // namespace
 
 int run_record(int argc, char** argv) {
-  Options options;
-  try {
-    auto parser = make_parser(options);
-    if (!parser.parse(argc, argv)) return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pomnet record: %s\n", e.what());
-    return 2;
+  Options opts;
+  {
+    CLI::App app{kRecordDescription, "pomnet record"};
+    add_options(app, opts);
+    if (const auto code = options::parse(app, argc, argv)) return *code;
   }
-  if (options.out.empty()) options.out = default_out();
-  if (options.topics.empty())
-    for (const auto& info : record::all_topics()) options.topics.emplace_back(info.topic);
+  if (opts.out.empty()) opts.out = default_out();
+  if (opts.topics.empty())
+    for (const auto& info : record::all_topics()) opts.topics.emplace_back(info.topic);
   auto& stop = dds::ShutdownSignal::install();
   dds::StatusRegistry registry("recording");
   Counters counters{registry.counter("received"), registry.counter("dropped_queue_full"),
                     registry.counter("serialize_errors")};
   auto& written = registry.counter("recorded");
   auto& write_errors = registry.counter("write_errors");
-  Queue queue(options.queue_bytes);
-  Output output(options);
+  Queue queue(opts.queue_bytes);
+  Output output(opts);
   if (auto s = output.open_if_none(static_cast<std::uint64_t>(SystemClock::instance().now_ns())); !s.ok()) {
     std::fprintf(stderr, "pomnet record: %s\n", s.message.c_str());
     return 1;
@@ -370,29 +385,29 @@ int run_record(int argc, char** argv) {
   std::string write_error;
   std::uint64_t dds_lost = 0;
   try {
-    if (options.dds.name.empty()) options.dds.name = "pomnet-record";
-    dds::Participant participant(options.dds);
+    if (opts.dds.name.empty()) opts.dds.name = "pomnet-record";
+    dds::Participant participant(opts.dds);
     dds::StatusReporterOptions so;
     so.node = "recorder/" + host_name();
     so.kind = "recorder";
     so.rate_counter = "recorded";
     dds::StatusReporter reporter(participant, registry, so);
     std::vector<std::unique_ptr<dds::ReaderBase>> readers;
-    if (wanted(options, dds::kSilhouettesTopic))
-      readers.push_back(subscribe<pomnet::Silhouette>(participant, options, queue, counters));
-    if (wanted(options, dds::kUwbTopic)) readers.push_back(subscribe<pomnet::UwbReading>(participant, options, queue, counters));
-    if (wanted(options, dds::kOccupancyTopic))
-      readers.push_back(subscribe<pomnet::OccupancyMap>(participant, options, queue, counters));
-    if (wanted(options, dds::kDetectionsTopic))
-      readers.push_back(subscribe<pomnet::Detections>(participant, options, queue, counters));
-    if (wanted(options, dds::kTracksTopic)) readers.push_back(subscribe<pomnet::Tracks>(participant, options, queue, counters));
-    if (wanted(options, dds::kStatusTopic))
-      readers.push_back(subscribe<pomnet::NodeStatus>(participant, options, queue, counters));
+    if (wanted(opts, dds::kSilhouettesTopic))
+      readers.push_back(subscribe<pomnet::Silhouette>(participant, opts, queue, counters));
+    if (wanted(opts, dds::kUwbTopic)) readers.push_back(subscribe<pomnet::UwbReading>(participant, opts, queue, counters));
+    if (wanted(opts, dds::kOccupancyTopic))
+      readers.push_back(subscribe<pomnet::OccupancyMap>(participant, opts, queue, counters));
+    if (wanted(opts, dds::kDetectionsTopic))
+      readers.push_back(subscribe<pomnet::Detections>(participant, opts, queue, counters));
+    if (wanted(opts, dds::kTracksTopic)) readers.push_back(subscribe<pomnet::Tracks>(participant, opts, queue, counters));
+    if (wanted(opts, dds::kStatusTopic))
+      readers.push_back(subscribe<pomnet::NodeStatus>(participant, opts, queue, counters));
     reporter.start();
     std::fprintf(stderr, "pomnet record: recording %zu topic(s), rooms %s, to %s (domain %d)\n", readers.size(),
                  [&] {
                    std::string r;
-                   for (const auto& x : options.rooms) r += (r.empty() ? "" : ",") + x;
+                   for (const auto& x : opts.rooms) r += (r.empty() ? "" : ",") + x;
                    return r;
                  }()
                      .c_str(),
@@ -425,13 +440,13 @@ int run_record(int argc, char** argv) {
       if (!write_error.empty() || stopping) break;
       const auto now = std::chrono::steady_clock::now();
       if (stop.stop_requested() ||
-          (options.duration_s > 0 && now - t0 >= std::chrono::duration<double>(options.duration_s))) {
+          (opts.duration_s > 0 && now - t0 >= std::chrono::duration<double>(opts.duration_s))) {
         for (const auto& r : readers) dds_lost += r->lost();
         readers.clear();  // no more samples; drain what is queued, then end
         stopping = true;
         continue;
       }
-      if (!options.quiet && now - last_print >= std::chrono::seconds(1)) {
+      if (!opts.quiet && now - last_print >= std::chrono::seconds(1)) {
         last_print = now;
         std::fprintf(stderr, "\r%.0f s  %llu messages  %.1f MB  dropped %llu ",
                      std::chrono::duration<double>(now - t0).count(),
@@ -449,7 +464,7 @@ int run_record(int argc, char** argv) {
   }
   const Status closed = output.close_current();
   if (write_error.empty() && !closed.ok()) write_error = closed.message;
-  if (!options.quiet) std::fprintf(stderr, "\n");
+  if (!opts.quiet) std::fprintf(stderr, "\n");
   std::string files;
   for (const auto& f : output.files()) files += (files.empty() ? "" : ", ") + f;
   std::fprintf(stderr,

@@ -36,7 +36,8 @@
 #include "pomnet/dds/qos.hpp"
 #include "pomnet/dds/shutdown.hpp"
 #include "pomnet/mcap/mcap.hpp"
-#include "pomnet/record/option_parser.hpp"
+#include "pomnet/dds/participant_options.hpp"
+#include "pomnet/options/options.hpp"
 #include "pomnet/record/playback.hpp"
 #include "pomnet/record/record_common.hpp"
 #include "pomnet/tools/commands.hpp"
@@ -66,45 +67,49 @@ struct Options {
   dds::ParticipantOptions dds;
 };
 
-record::OptionParser make_parser(Options& o) {
-  record::OptionParser p(
-      "pomnet replay", "FILE.mcap... [options]",
-      "Republishes recorded pomnet samples over DDS with their original timing and\n"
-      "the QoS of their topic, each in its room's partition (pomnet.room.<room>).\n"
-      "Files are read chunk by chunk (memory stays bounded) and merged by log time.\n"
-      "Keys, when stdin is a terminal: space pause/resume, s step one message\n"
-      "(pauses first when playing), q quit. A progress bar (position, percent,\n"
-      "rate) is drawn on stderr when it is a terminal.");
-  p.number("--rate", "R", "speed factor (default 1; 2 = twice as fast)", o.rate);
-  const auto time_opt = [](const char* name, std::optional<record::TimeSpec>& target) {
-    return [name, &target](const std::string& v) {
+constexpr const char* kReplayDescription =
+    "Republishes recorded pomnet samples over DDS with their original timing and\n"
+    "the QoS of their topic, each in its room's partition (pomnet.room.<room>).\n"
+    "Files are read chunk by chunk (memory stays bounded) and merged by log time.\n"
+    "Keys, when stdin is a terminal: space pause/resume, s step one message\n"
+    "(pauses first when playing), q quit. A progress bar (position, percent,\n"
+    "rate) is drawn on stderr when it is a terminal.";
+
+// The option table over `o`; --help is generated from it.
+void add_options(CLI::App& app, Options& o) {
+  options::setup(app, "FILE.mcap... [options]");
+  app.add_option("files", o.files, "MCAP recordings, merged by log time")->option_text("FILE.mcap...");
+  app.add_option("--rate", o.rate, "speed factor (2 = twice as fast)")->option_text("R")->check(options::positive());
+  const auto time_opt = [](std::optional<record::TimeSpec>& target) {
+    return [&target](const std::string& v) {
       auto t = record::parse_time_spec(v);
-      if (!t) throw std::invalid_argument(std::string(name) + ": " + t.error());
+      if (!t) return t.status();
       target = *t;
+      return Status::ok_status();
     };
   };
-  p.value("--start", "T",
-          "begin at T: an offset from the first message (12.5, 12.5s,\n250ms, 2m, 1h) or a UTC time "
-          "(2026-12-13T10:00:00Z,\n2026-12-13T11:00:00.5+01:00)",
-          time_opt("--start", o.start));
-  p.value("--end", "T", "stop at T (same forms as --start)", time_opt("--end", o.end));
-  p.list("--topics", "a,b", "only these topics (default all in the file)", o.topics);
-  p.flag("--loop", "start again at the end, until SIGINT/SIGTERM or q", o.loop);
-  p.flag("--paused", "start paused (space plays, s steps)", o.paused);
-  p.flag("--no-keyboard", "do not read keys even when stdin is a terminal", o.no_keyboard);
-  p.flag("--realtime",
-         "pace from a SCHED_FIFO thread (root or CAP_SYS_NICE): samples\nleave on time even on a busy "
-         "machine; an error when not permitted", o.realtime);
-  p.text("--partition-room", "ROOM",
-         "publish every room-scoped sample in ROOM's partition,\nwith its room field set to ROOM", o.room);
-  p.text("--partition", "NAME",
-         "publish every room-scoped sample in DDS partition NAME\n(room fields unchanged)", o.partition);
-  p.number("--wait", "S", "wait up to S seconds for a subscriber before playing (default 1)", o.wait_s,
-           record::OptionParser::kNonNegative);
-  p.flag("--quiet", "no progress bar", o.quiet);
-  p.positionals("FILE", o.files);
-  p.participant(o.dds);
-  return p;
+  options::add_parsed(app, "--start", "T",
+                      "begin at T: an offset from the first message (12.5, 12.5s,\n250ms, 2m, 1h) or a UTC time "
+                      "(2026-12-13T10:00:00Z,\n2026-12-13T11:00:00.5+01:00) (default: the first message)",
+                      time_opt(o.start));
+  options::add_parsed(app, "--end", "T", "stop at T (same forms as --start) (default: the last message)",
+                      time_opt(o.end));
+  options::add_list(app, "--topics", "a,b", o.topics, "only these topics (default all in the file)");
+  app.add_flag("--loop", o.loop, "start again at the end, until SIGINT/SIGTERM or q");
+  app.add_flag("--paused", o.paused, "start paused (space plays, s steps)");
+  app.add_flag("--no-keyboard", o.no_keyboard, "do not read keys even when stdin is a terminal");
+  app.add_flag("--realtime", o.realtime,
+               "pace from a SCHED_FIFO thread (root or CAP_SYS_NICE): samples\nleave on time even on a busy "
+               "machine; an error when not permitted");
+  app.add_option("--partition-room", o.room,
+                 "publish every room-scoped sample in ROOM's partition,\nwith its room field set to ROOM")
+      ->option_text("ROOM");
+  app.add_option("--partition", o.partition,
+                 "publish every room-scoped sample in DDS partition NAME\n(room fields unchanged)")
+      ->option_text("NAME");
+  options::add_seconds(app, "--wait", o.wait_s, "wait up to S seconds for a subscriber before playing", 0, 1e9);
+  app.add_flag("--quiet", o.quiet, "no progress bar");
+  dds::add_participant_options(app, o.dds);
 }
 
 // ------------------------------------------------------------ publishers
@@ -345,26 +350,29 @@ class Keyboard {
 }  // namespace
 
 int run_replay(int argc, char** argv) {
-  Options options;
-  try {
-    auto parser = make_parser(options);
-    if (!parser.parse(argc, argv)) return 0;
-    if (options.files.empty()) throw std::invalid_argument("no file given (see pomnet replay --help)");
-    if (!options.room.empty() && !options.partition.empty())
-      throw std::invalid_argument("--partition-room and --partition exclude each other");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pomnet replay: %s\n", e.what());
-    return 2;
+  Options opts;
+  {
+    CLI::App app{kReplayDescription, "pomnet replay"};
+    add_options(app, opts);
+    if (const auto code = options::parse(app, argc, argv)) return *code;
+    const char* error = opts.files.empty() ? "no file given"
+                        : !opts.room.empty() && !opts.partition.empty()
+                            ? "--partition-room and --partition exclude each other"
+                            : nullptr;
+    if (error != nullptr) {
+      std::fprintf(stderr, "pomnet replay: %s (see pomnet replay --help)\n", error);
+      return kExitUsage;
+    }
   }
-  std::vector<Cursor> cursors(options.files.size());
+  std::vector<Cursor> cursors(opts.files.size());
   std::uint64_t first = UINT64_MAX, last = 0;
-  for (std::size_t i = 0; i < options.files.size(); ++i) {
-    if (auto s = cursors[i].reader.open(options.files[i]); !s.ok()) {
+  for (std::size_t i = 0; i < opts.files.size(); ++i) {
+    if (auto s = cursors[i].reader.open(opts.files[i]); !s.ok()) {
       std::fprintf(stderr, "pomnet replay: %s\n", s.message.c_str());
       return 1;
     }
     const auto& f = cursors[i].reader.file();
-    if (f.recovered) std::fprintf(stderr, "pomnet replay: %s: %s\n", options.files[i].c_str(), f.recovery_note.c_str());
+    if (f.recovered) std::fprintf(stderr, "pomnet replay: %s: %s\n", opts.files[i].c_str(), f.recovery_note.c_str());
     if (f.statistics.message_count > 0) {
       first = std::min(first, f.statistics.message_start_time);
       last = std::max(last, f.statistics.message_end_time);
@@ -374,22 +382,22 @@ int run_replay(int argc, char** argv) {
     std::fprintf(stderr, "pomnet replay: nothing to replay\n");
     return 0;
   }
-  const std::uint64_t begin_t = options.start ? options.start->resolve(first) : first;
-  const std::uint64_t end_t = options.end ? options.end->resolve(first) : last;
+  const std::uint64_t begin_t = opts.start ? opts.start->resolve(first) : first;
+  const std::uint64_t end_t = opts.end ? opts.end->resolve(first) : last;
   if (end_t < begin_t) {
     std::fprintf(stderr, "pomnet replay: --end is before --start\n");
     return 2;
   }
   auto& stop = dds::ShutdownSignal::install();
   try {
-    if (options.dds.name.empty()) options.dds.name = "pomnet-replay";
-    dds::Participant participant(options.dds);
+    if (opts.dds.name.empty()) opts.dds.name = "pomnet-replay";
+    dds::Participant participant(opts.dds);
     std::map<std::string, std::unique_ptr<ChannelPublisher>> publishers;  // type|room
     for (auto& c : cursors) {
       const auto& f = c.reader.file();
       for (const auto& [id, ch] : f.channels) {
-        if (!options.topics.empty() &&
-            std::find(options.topics.begin(), options.topics.end(), ch.topic) == options.topics.end())
+        if (!opts.topics.empty() &&
+            std::find(opts.topics.begin(), opts.topics.end(), ch.topic) == opts.topics.end())
           continue;
         const auto s = f.schemas.find(ch.schema_id);
         if (s == f.schemas.end() || ch.message_encoding != "cdr") continue;  // e.g. the Foxglove views
@@ -398,7 +406,7 @@ int run_replay(int argc, char** argv) {
         const std::string key = s->second.name + "|" + room;
         auto it = publishers.find(key);
         if (it == publishers.end()) {
-          auto pub = make_publisher(participant, s->second.name, room, options);
+          auto pub = make_publisher(participant, s->second.name, room, opts);
           if (!pub) {
             std::fprintf(stderr, "pomnet replay: channel %s: unknown type %s, skipped\n", ch.topic.c_str(),
                          s->second.name.c_str());
@@ -410,10 +418,10 @@ int run_replay(int argc, char** argv) {
       }
     }
     EntryQueue queue;
-    Decoder decoder(cursors, begin_t, end_t, options.loop, queue);
+    Decoder decoder(cursors, begin_t, end_t, opts.loop, queue);
     decoder.start();  // decodes ahead while the writers match
     // Let subscribers match before the first sample.
-    const auto wait_until = SteadyClock::now() + std::chrono::duration<double>(options.wait_s);
+    const auto wait_until = SteadyClock::now() + std::chrono::duration<double>(opts.wait_s);
     while (SteadyClock::now() < wait_until && !stop.stop_requested()) {
       bool any = false;
       for (const auto& [k, p] : publishers) any |= p->matched() > 0;
@@ -425,13 +433,13 @@ int run_replay(int argc, char** argv) {
     }
     const double total_s = static_cast<double>(end_t - begin_t) * 1e-9;
     std::fprintf(stderr, "pomnet replay: %.3f s of %zu file(s) at rate %.3g, %zu writers (domain %d)%s\n", total_s,
-                 options.files.size(), options.rate, publishers.size(), participant.domain_id(),
-                 options.paused ? ", paused" : "");
+                 opts.files.size(), opts.rate, publishers.size(), participant.domain_id(),
+                 opts.paused ? ", paused" : "");
     // On a busy machine a normal thread may wait milliseconds for a core after
     // its sleep ends; a real-time one preempts at once, so it can also sleep
     // closer to each deadline before spinning.
     auto spin = std::chrono::microseconds(1000);
-    if (options.realtime) {
+    if (opts.realtime) {
       sched_param sp{};
       sp.sched_priority = 10;
       if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); err != 0) {
@@ -441,9 +449,9 @@ int run_replay(int argc, char** argv) {
       }
       spin = std::chrono::microseconds(100);
     }
-    Keyboard keyboard(!options.no_keyboard);
-    const bool bar = !options.quiet && isatty(STDERR_FILENO);
-    record::PlaybackClock clock(options.rate, options.paused, steady_ns());
+    Keyboard keyboard(!opts.no_keyboard);
+    const bool bar = !opts.quiet && isatty(STDERR_FILENO);
+    record::PlaybackClock clock(opts.rate, opts.paused, steady_ns());
     record::LatencyHistogram lateness;
     std::uint64_t published = 0, failures = 0;
     std::int64_t last_bar = 0;
@@ -452,7 +460,7 @@ int run_replay(int argc, char** argv) {
       if (!bar || now - last_bar < 100'000'000) return;
       last_bar = now;
       const std::string line =
-          record::progress_line(static_cast<double>(clock.position(now)) * 1e-9, total_s, options.rate, published,
+          record::progress_line(static_cast<double>(clock.position(now)) * 1e-9, total_s, opts.rate, published,
                                 clock.paused());
       std::fprintf(stderr, "\r%s\x1b[K", line.c_str());
     };

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -28,6 +29,15 @@ namespace pb = google::protobuf;
 using Tree = pb::TextFormat::ParseInfoTree;
 
 constexpr long kMaxCells = 1'000'000;
+
+// Every check runs (so that a file reports all its problems), left to right:
+// the elements of a braced list are evaluated in order.
+bool all_of(std::initializer_list<bool> checks) {
+  for (bool c : checks)
+    if (!c) return false;
+  return true;
+}
+
 constexpr unsigned kMaxImageSide = 16384;
 
 std::string num(double v) {
@@ -196,8 +206,9 @@ bool check_grid(Validator& v, const Scope& room_scope, const Room& room) {
     return false;
   }
   const Scope g = v.child(room_scope, "grid", -1, room.grid());
-  bool ok = v.finite(g, "origin_x") & v.finite(g, "origin_y");
-  ok = v.positive(g, "size_x", true) & v.positive(g, "size_y", true) & v.positive(g, "cell_size", true) & ok;
+  bool ok = all_of({v.finite(g, "origin_x"), v.finite(g, "origin_y")});
+  ok = all_of({v.positive(g, "size_x", true), v.positive(g, "size_y", true),
+               v.positive(g, "cell_size", true), ok});
   if (!ok) return false;
   const double cells = std::ceil(room.grid().size_x() / room.grid().cell_size() - 1e-9) *
                        std::ceil(room.grid().size_y() / room.grid().cell_size() - 1e-9);
@@ -231,7 +242,8 @@ bool check_pose(Validator& v, const Scope& cam) {
   if (look) {
     if (!pose.has_position()) v.error(p, "position", "required with look_at"), ok = false;
     if (!pose.has_look_at()) v.error(p, "look_at", "required with position"), ok = false;
-    ok = v.finite_vec(p, "position") & v.finite_vec(p, "look_at") & v.finite_vec(p, "up") & ok;
+    ok = all_of(
+        {v.finite_vec(p, "position"), v.finite_vec(p, "look_at"), v.finite_vec(p, "up"), ok});
     if (!ok) return false;
     auto e3 = [](const Vec3& x) { return Eigen::Vector3d(x.x(), x.y(), x.z()); };
     const Eigen::Vector3d up = pose.has_up() ? e3(pose.up()) : Eigen::Vector3d::UnitZ();
@@ -286,8 +298,8 @@ bool check_camera(Validator& v, const Scope& c, std::map<std::string, Loc>& ids)
             "set view_width and view_height together (or neither: the image size)");
     ok = false;
   } else if (cam.has_view_width()) {
-    bool view_ok = v.range(c, "view_width", 1, false, kMaxImageSide, false) &
-                   v.range(c, "view_height", 1, false, kMaxImageSide, false);
+    bool view_ok = all_of({v.range(c, "view_width", 1, false, kMaxImageSide, false),
+                           v.range(c, "view_height", 1, false, kMaxImageSide, false)});
     if (view_ok && size_ok) {
       if (cam.view_width() > cam.image_width())
         v.error(c, "view_width", "view_width " + std::to_string(cam.view_width()) + " is larger than image_width " +
@@ -305,7 +317,7 @@ bool check_camera(Validator& v, const Scope& c, std::map<std::string, Loc>& ids)
     ok = false;
   } else {
     const Scope in = v.child(c, "intrinsics", -1, cam.intrinsics());
-    bool in_ok = v.positive(in, "fx", true) & v.positive(in, "fy", true);
+    bool in_ok = all_of({v.positive(in, "fx", true), v.positive(in, "fy", true)});
     if (size_ok) {
       in_ok = v.range(in, "cx", 0, false, cam.image_width(), false, true) & in_ok;
       in_ok = v.range(in, "cy", 0, false, cam.image_height(), false, true) & in_ok;
@@ -382,6 +394,25 @@ void check_fusion(Validator& v, const Scope& room_scope, const Room& room) {
   v.positive(f, "tag_radius");
   if (room.fusion().has_align_tolerance()) v.positive(f, "align_tolerance");
   v.positive(f, "deadline");
+}
+
+void check_tracking(Validator& v, const Scope& room_scope, const Room& room) {
+  if (!room.has_tracking()) return;
+  const Scope t = v.child(room_scope, "tracking", -1, room.tracking());
+  constexpr double inf = Validator::kInf;
+  v.positive(t, "accel_noise");
+  v.positive(t, "detection_sigma");
+  v.positive(t, "gate_chi2");
+  v.positive(t, "gate_max");
+  v.range(t, "confirm_window", 1, false, 32, false);
+  v.range(t, "confirm_hits", 1, false, inf, true);
+  if (room.tracking().confirm_hits() > room.tracking().confirm_window())
+    v.error(t, "confirm_hits", "must be at most confirm_window");
+  v.range(t, "lost_after", 0, false, inf, true);
+  v.range(t, "delete_after", 0, false, inf, true);
+  if (room.tracking().delete_after() < room.tracking().lost_after())
+    v.error(t, "delete_after", "must be at least lost_after");
+  v.range(t, "tag_max_age", 0, false, inf, true);
 }
 
 // A floor region needs a kind and a polygon of at least 3 finite vertices.
@@ -505,6 +536,17 @@ void fill_defaults(Room& room, const std::filesystem::path& base) {
   f->set_tag_radius(f->tag_radius());
   if (!f->has_align_tolerance()) f->set_align_tolerance(0.5 / max_fps);
   f->set_deadline(f->deadline());
+  auto* k = room.mutable_tracking();
+  k->set_accel_noise(k->accel_noise());
+  k->set_detection_sigma(k->detection_sigma());
+  k->set_gate_chi2(k->gate_chi2());
+  k->set_gate_max(k->gate_max());
+  k->set_confirm_hits(k->confirm_hits());
+  k->set_confirm_window(k->confirm_window());
+  k->set_lost_after(k->lost_after());
+  k->set_delete_after(k->delete_after());
+  k->set_tag_max_age(k->tag_max_age());
+  k->set_tag_updates_position(k->tag_updates_position());
 }
 
 Result<Room> validate(Room room, const std::string& source, const Tree* tree) {
@@ -536,6 +578,7 @@ Result<Room> validate(Room room, const std::string& source, const Tree* tree) {
   const bool person_ok = v.errors().size() == before_person;
   check_uwb(v, root, room);
   check_fusion(v, root, room);
+  check_tracking(v, root, room);
   check_floor_regions(v, root, room);
   if (grid_ok && person_ok) check_coverage(v, root, room, camera_ok, base);
   if (!v.errors().empty()) {

@@ -53,40 +53,7 @@ bool load_profile_file_once(const std::string& file) {
 
 }  // namespace
 
-const char* const kParticipantOptionsHelp =
-    "  --profile FILE        Fast DDS XML profile file (default: $FASTRTPS_DEFAULT_PROFILES_FILE,\n"
-    "                        else Fast DDS defaults: UDPv4 + shared memory, multicast discovery)\n"
-    "  --profile-name NAME   participant profile in FILE (default: the file's default profile)\n"
-    "  --domain N            DDS domain id, 0..232 (default 0)\n";
-
-int parse_participant_option(int argc, char** argv, int i, ParticipantOptions& options) {
-  const std::string_view arg = argv[i];
-  auto value = [&]() -> std::string {
-    if (i + 1 >= argc) throw std::invalid_argument(std::string(arg) + " needs a value");
-    return argv[i + 1];
-  };
-  if (arg == "--profile") {
-    options.profile_file = value();
-    return 2;
-  }
-  if (arg == "--profile-name") {
-    options.profile_name = value();
-    return 2;
-  }
-  if (arg == "--domain") {
-    const std::string v = value();
-    char* end = nullptr;
-    const long d = std::strtol(v.c_str(), &end, 10);
-    if (v.empty() || *end != '\0' || d < 0 || d > 232) {
-      throw std::invalid_argument("--domain: '" + v + "' is not a domain id in 0..232");
-    }
-    options.domain_id = static_cast<int>(d);
-    return 2;
-  }
-  return 0;
-}
-
-Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
+Participant::Participant(const ParticipantOptions& options, ParticipantRole role) : domain_id_(options.domain_id) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Reads $FASTRTPS_DEFAULT_PROFILES_FILE (or ./DEFAULT_FASTRTPS_PROFILES.xml)
   // and makes its default profile the default QoS. Must come first.
@@ -110,6 +77,12 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   } else {
     factory->get_default_participant_qos(qos);
   }
+  // A discovery-server CLIENT learns only the endpoints of the topics it
+  // matches; an observer must see every node's, so it joins as SUPER_CLIENT.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  if (role == ParticipantRole::observer &&
+      discovery.discoveryProtocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT)
+    discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT;
   if (!options.name.empty()) {
     qos.name(options.name);
   } else if (qos.name().size() == 0 || qos.name().to_string() == "RTPSParticipant") {

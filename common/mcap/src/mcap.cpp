@@ -580,7 +580,12 @@ class MemorySource final : public Source {
  public:
   MemorySource(const std::uint8_t* d, std::size_t n) : d_(d), n_(n) {}
   std::uint64_t size() const override { return n_; }
-  Result<const std::uint8_t*> get(std::uint64_t offset, std::uint64_t) override { return d_ + offset; }
+  Result<const std::uint8_t*> get(std::uint64_t offset, std::uint64_t n) override {
+    if (offset > n_ || n > n_ - offset)
+      return Status::error(std::to_string(n) + " bytes " + at(offset) + " are past the end (" +
+                           std::to_string(n_) + " bytes)");
+    return d_ + offset;
+  }
 
  private:
   const std::uint8_t* d_;
@@ -674,41 +679,81 @@ std::optional<RecordView> record_in(const std::uint8_t* d, std::size_t size, std
   return record_at(m, size, pos, why);
 }
 
+// The output buffer grows with what the codec really produces (at most
+// `expected` + 1 bytes, to see a chunk that gives more than its header says),
+// so that a header claiming gigabytes for a few compressed bytes costs
+// nothing: a file from elsewhere cannot make the reader allocate more than
+// its chunks decompress to.
+std::size_t grown_size(std::size_t have, std::uint64_t expected, std::size_t compressed) {
+  const std::uint64_t want = std::max<std::uint64_t>(
+      {std::uint64_t{have} * 2, std::uint64_t{compressed} * 4, std::uint64_t{1} << 16});
+  return static_cast<std::size_t>(std::min<std::uint64_t>(want, expected + 1));
+}
+
 Status decompress(const std::string& compression, const std::uint8_t* src, std::size_t n, std::uint64_t expected,
                   std::vector<std::uint8_t>& out, std::uint64_t offset) {
   if (expected > (std::uint64_t{1} << 34))
     return Status::error("chunk " + at(offset) + ": implausible uncompressed size " + std::to_string(expected));
-  out.resize(expected);
   if (compression.empty()) {
     if (n != expected)
       return Status::error("chunk " + at(offset) + ": uncompressed chunk of " + std::to_string(n) +
                            " bytes, header says " + std::to_string(expected));
-    std::memcpy(out.data(), src, n);
+    out.assign(src, src + n);
     return {};
   }
+  std::size_t produced = 0;
+  std::string err;
   if (compression == "zstd") {
-    const std::size_t r = ZSTD_decompress(out.data(), out.size(), src, n);
-    if (ZSTD_isError(r)) return Status::error("chunk " + at(offset) + ": zstd: " + ZSTD_getErrorName(r));
-    if (r != expected)
-      return Status::error("chunk " + at(offset) + ": zstd gave " + std::to_string(r) + " bytes, header says " +
-                           std::to_string(expected));
+    ZSTD_DCtx* ctx = ZSTD_createDCtx();
+    if (ctx == nullptr) return Status::error("zstd: cannot create a context");
+    ZSTD_inBuffer in{src, n, 0};
+    std::size_t last = 1;  // ZSTD_decompressStream's last hint (0: a frame ended)
+    for (;;) {
+      if (produced == out.size()) {
+        if (out.size() > expected) break;  // more than the header says
+        out.resize(grown_size(out.size(), expected, n));
+      }
+      ZSTD_outBuffer o{out.data(), out.size(), produced};
+      const std::size_t in_before = in.pos;
+      last = ZSTD_decompressStream(ctx, &o, &in);
+      const bool progress = in.pos != in_before || o.pos != produced;
+      produced = o.pos;
+      if (ZSTD_isError(last)) {
+        err = ZSTD_getErrorName(last);
+        break;
+      }
+      if (in.pos == in.size && (last == 0 || produced < out.size())) break;
+      if (!progress && produced < out.size()) break;
+    }
+    ZSTD_freeDCtx(ctx);
+    if (err.empty() && last != 0 && produced <= expected) err = "truncated frame";
+    if (!err.empty()) return Status::error("chunk " + at(offset) + ": zstd: " + err);
+    if (produced != expected)
+      return Status::error("chunk " + at(offset) + ": zstd gave " +
+                           (produced > expected ? "more than " : "") + std::to_string(produced) +
+                           " bytes, header says " + std::to_string(expected));
+    out.resize(produced);
     return {};
   }
   if (compression == "lz4") {
     LZ4F_dctx* ctx = nullptr;
     if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)))
       return Status::error("lz4: cannot create a context");
-    std::size_t in_pos = 0, out_pos = 0;
-    std::string err;
+    std::size_t in_pos = 0;
     while (in_pos < n) {
-      std::size_t src_size = n - in_pos, dst_size = out.size() - out_pos;
-      const std::size_t r = LZ4F_decompress(ctx, out.data() + out_pos, &dst_size, src + in_pos, &src_size, nullptr);
+      if (produced == out.size()) {
+        if (out.size() > expected) break;  // more than the header says
+        out.resize(grown_size(out.size(), expected, n));
+      }
+      std::size_t src_size = n - in_pos, dst_size = out.size() - produced;
+      const std::size_t r =
+          LZ4F_decompress(ctx, out.data() + produced, &dst_size, src + in_pos, &src_size, nullptr);
       if (LZ4F_isError(r)) {
         err = LZ4F_getErrorName(r);
         break;
       }
       in_pos += src_size;
-      out_pos += dst_size;
+      produced += dst_size;
       if (r == 0) break;
       if (src_size == 0 && dst_size == 0) {
         err = "no progress (output larger than the header says?)";
@@ -717,9 +762,11 @@ Status decompress(const std::string& compression, const std::uint8_t* src, std::
     }
     LZ4F_freeDecompressionContext(ctx);
     if (!err.empty()) return Status::error("chunk " + at(offset) + ": lz4: " + err);
-    if (out_pos != expected)
-      return Status::error("chunk " + at(offset) + ": lz4 gave " + std::to_string(out_pos) + " bytes, header says " +
-                           std::to_string(expected));
+    if (produced != expected)
+      return Status::error("chunk " + at(offset) + ": lz4 gave " +
+                           (produced > expected ? "more than " : "") + std::to_string(produced) +
+                           " bytes, header says " + std::to_string(expected));
+    out.resize(produced);
     return {};
   }
   return Status::error("chunk " + at(offset) + ": unsupported compression \"" + compression + "\"");
@@ -837,6 +884,11 @@ Result<Footer> read_footer(Source& src) {
   if (f.summary_start > f.at || f.summary_offset_start > f.at)
     return Status::error("footer " + at(f.at) + ": summary offset " + std::to_string(f.summary_start) +
                          " points past the footer");
+  if (f.summary_start != 0 && f.summary_offset_start != 0 &&
+      f.summary_offset_start < f.summary_start)
+    return Status::error("footer " + at(f.at) + ": summary offsets start " +
+                         std::to_string(f.summary_offset_start) + ", before the summary (" +
+                         std::to_string(f.summary_start) + ")");
   return f;
 }
 
@@ -901,7 +953,8 @@ Status read_summary(Source& src, const Footer& footer, File& file, bool& have_st
       c.compressed_size = in.u64();
       c.uncompressed_size = in.u64();
       if (!in.ok()) return Status::error(in.error());
-      bool is_chunk = c.chunk_start_offset + c.chunk_length <= footer.summary_start && c.chunk_length >= 9;
+      bool is_chunk = c.chunk_length >= 9 && c.chunk_length <= footer.summary_start &&
+                      c.chunk_start_offset <= footer.summary_start - c.chunk_length;
       if (is_chunk) {
         auto op = src.get(c.chunk_start_offset, 1);
         is_chunk = op && (*op)[0] == static_cast<std::uint8_t>(Opcode::kChunk);

@@ -11,6 +11,8 @@
 namespace pomnet {
 namespace {
 
+constexpr long long kMaxRectangles = 10'000'000;  // cameras x locations of a ROOM
+
 bool is_separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; }
 
 struct Token {
@@ -111,8 +113,14 @@ class Parser {
         if (Status s = get_int(static_cast<std::size_t>(i) + 1, names[i], v[i]); !s) return s;
         if (v[i] <= 0) return error(line, std::string("ROOM: ") + names[i] + " must be positive, got " + std::to_string(v[i]));
       }
-      if (static_cast<long long>(v[2]) * v[3] > 100'000'000LL) {
-        return error(line, "ROOM: too many cameras x locations");
+      // Rectangles not given are "not visible", so ROOM alone allocates every
+      // one (16 bytes each): the bound keeps a few bytes of file from asking
+      // for gigabytes (pomnet's own rooms, at most 1e6 cells, fit with 10
+      // cameras; the reference files have 1e3..1e5).
+      if (static_cast<long long>(v[2]) * v[3] > kMaxRectangles) {
+        return error(line, "ROOM: " + std::to_string(v[2]) + " cameras x " + std::to_string(v[3]) +
+                               " locations is more than " + std::to_string(kMaxRectangles) +
+                               " rectangles");
       }
       pom.view_width = v[0];
       pom.view_height = v[1];

@@ -1,7 +1,9 @@
 #include "pomnet/fusion/room_fusion.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <string_view>
 #include <tuple>
 #include <utility>
@@ -43,6 +45,21 @@ std::string person_of(const config::Room& room, const std::string& tag) {
 
 }  // namespace
 
+track::TrackerParams tracker_params(const config::Tracking& t) {
+  track::TrackerParams p;
+  p.accel_noise = t.accel_noise();
+  p.detection_sigma_m = t.detection_sigma();
+  p.gate_chi2 = t.gate_chi2();
+  p.gate_max_m = t.gate_max();
+  p.confirm_hits = static_cast<int>(t.confirm_hits());
+  p.confirm_window = static_cast<int>(t.confirm_window());
+  p.lost_after_s = t.lost_after();
+  p.delete_after_s = t.delete_after();
+  p.tag_max_age_s = t.tag_max_age();
+  p.tag_updates_position = t.tag_updates_position();
+  return p;
+}
+
 Result<pom::Geometry> solver_geometry(const config::Room& room) {
   auto cameras = geometry::cameras_from_config(room);
   if (!cameras) return cameras.status();
@@ -81,12 +98,14 @@ Result<std::unique_ptr<RoomFusion>> RoomFusion::create(const config::Room& room,
   if (!geometry) return Status::error("room '" + room.id() + "': " + geometry.error());
   auto solver = pom::Solver::create(std::move(geometry).value(), solver_params(room.fusion()), options.solver);
   if (!solver) return Status::error("room '" + room.id() + "': " + solver.error());
+  if (const Status s = track::check(tracker_params(room.tracking())); !s)
+    return Status::error("room '" + room.id() + "' tracking: " + s.message);
   const bool uwb = options.uwb_enabled.value_or(room.fusion().uwb_enabled());
-  return std::unique_ptr<RoomFusion>(new RoomFusion(room, status, uwb, std::move(solver).value()));
+  return std::unique_ptr<RoomFusion>(new RoomFusion(room, status, uwb, std::move(solver).value(), options.clock));
 }
 
 RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bool uwb_enabled,
-                       std::unique_ptr<pom::Solver> solver)
+                       std::unique_ptr<pom::Solver> solver, align::ClockWatchOptions clock)
     : room_(room),
       status_(status),
       uwb_enabled_(uwb_enabled),
@@ -94,7 +113,11 @@ RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bo
       not_walkable_(geometry::cells_in_regions(grid_, room, config::FloorRegion::NOT_WALKABLE)),
       solver_(std::move(solver)),
       aligner_(aligner_options(room)),
-      tags_(seconds_to_ns(room.fusion().uwb_window())) {
+      tags_(seconds_to_ns(room.fusion().uwb_window())),
+      clock_watch_(aligner_options(room).cameras, clock),
+      uwb_clock_source_(clock_watch_.add_source("uwb")),
+      clock_reported_(clock_watch_.sources().size(), false),
+      tracker_(tracker_params(room.tracking())) {
   for (int k = 0; k < grid_.count(); ++k) {
     const auto c = grid_.cell_centre(k);
     centres_.push_back({c.x(), c.y()});
@@ -112,6 +135,7 @@ RoomFusion::RoomFusion(const config::Room& room, dds::StatusRegistry& status, bo
   status_.counter("sets_capped");
   status_.counter("detections_not_scored");
   status_.counter("frames_missing");
+  status_.counter("frames_clock_out_of_tolerance");
   for (const char* reason : {"unknown_camera", "decode_error", "wrong_size", "duplicate", "late",
                              "out_of_order", "uwb_outside_room", "uwb_invalid", "tracker_readings"})
     status_.counter(std::string("dropped_") + reason);
@@ -154,7 +178,8 @@ bool RoomFusion::add_silhouette(const SilhouetteIn& s, TimeNs arrival_ns) {
                       decoded.message);
     return false;
   }
-  const auto admission = aligner_.offer(s.camera, s.capture_ns, arrival_ns, std::move(view));
+  const TimeNs capture_ns = watch_clock(*index, s.capture_ns, arrival_ns);
+  const auto admission = aligner_.offer(s.camera, capture_ns, arrival_ns, std::move(view));
   if (admission != align::Admission::accepted) {
     drop(std::string(align::to_string(admission)).c_str());
     return false;
@@ -162,7 +187,41 @@ bool RoomFusion::add_silhouette(const SilhouetteIn& s, TimeNs arrival_ns) {
   return true;
 }
 
-bool RoomFusion::add_uwb(align::TagReading r) {
+TimeNs RoomFusion::watch_clock(std::size_t source, TimeNs capture_ns, TimeNs arrival_ns) {
+  const TimeNs used = clock_watch_.observe(source, capture_ns, arrival_ns);
+  const auto& c = clock_watch_.sources()[source];
+  if (!c.offset_ns) return used;
+  status_.gauge("clock_offset_ms." + c.id).set(static_cast<double>(*c.offset_ns) / 1e6);
+  if (clock_watch_.options().correction == align::ClockCorrection::estimate)
+    status_.gauge("clock_correction_ms." + c.id).set(static_cast<double>(c.correction_ns) / 1e6);
+  // Out of tolerance and not corrected: this sample is mis-aligned by more
+  // than the tolerance, and says so.
+  const bool misaligned = std::llabs(*c.offset_ns - c.correction_ns) > clock_watch_.options().tolerance_ns;
+  if (misaligned) status_.counter("frames_clock_out_of_tolerance").inc();
+  const bool problem = misaligned || c.correction_refused;
+  if (problem && !clock_reported_[source]) {
+    std::string what = clock_watch_.describe(source);
+    if (c.correction_refused)
+      what += (what.empty() ? "" : "; ") + std::string("clock correction for '") + c.id +
+              "' refused: its arrival times spread " + std::to_string(c.spread_ns / kNsPerMs) + " ms, more than " +
+              std::to_string(clock_watch_.options().tolerance_ns / kNsPerMs) + " ms, to estimate its offset";
+    status_.add_error("room '" + room_.id() + "': " + what);
+  }
+  clock_reported_[source] = problem;
+  return used;
+}
+
+std::string RoomFusion::clock_problems() const {
+  std::string out;
+  for (std::size_t s = 0; s < clock_watch_.sources().size(); ++s) {
+    const auto& c = clock_watch_.sources()[s];
+    if (!c.offset_ns || std::llabs(*c.offset_ns - c.correction_ns) <= clock_watch_.options().tolerance_ns) continue;
+    out += (out.empty() ? "" : "; ") + clock_watch_.describe(s);
+  }
+  return out;
+}
+
+bool RoomFusion::add_uwb(align::TagReading r, std::optional<TimeNs> arrival_ns) {
   status_.counter("uwb_in").inc();
   if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.sigma) || !(r.sigma > 0)) {
     drop("uwb_invalid");
@@ -177,6 +236,7 @@ bool RoomFusion::add_uwb(align::TagReading r) {
     drop("uwb_outside_room");
     return false;
   }
+  if (arrival_ns) r.time_ns = watch_clock(uwb_clock_source_, r.time_ns, *arrival_ns);
   if (r.person.empty()) r.person = person_of(room_, r.tag);
   // Bounded (a room's tags send a few readings per set): beyond it the
   // reading still enters POM's tag window, only the tracker misses it.
@@ -206,10 +266,19 @@ std::vector<SetResult> RoomFusion::flush() {
 }
 
 SetResult RoomFusion::solve(align::FrameSet<Mask>& set) {
+  const auto wall_before = std::chrono::steady_clock::now();
+  SetResult out = solve_set(set);
+  out.solve_wall_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - wall_before).count();
+  return out;
+}
+
+SetResult RoomFusion::solve_set(align::FrameSet<Mask>& set) {
   SetResult out;
   out.set_number = next_set_number_++;
   out.set_time_ns = set.time_ns;
   out.latest_capture_ns = set.latest_capture_ns;
+  out.last_arrival_ns = set.last_arrival_ns;
+  out.ready_ns = set.ready_ns;
 
   views_.assign(camera_ids_.size(), pom::View::missing());
   for (std::size_t c = 0; c < camera_ids_.size(); ++c) {

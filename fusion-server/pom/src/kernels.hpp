@@ -1,7 +1,9 @@
 #pragma once
-// Inner loops of the fast solver: a portable scalar version and an AVX-512
-// version (kernels_avx512.cpp, compiled with a target attribute and chosen at
-// run time), same signatures, both double precision throughout.
+// Inner loops of the fast solver: a portable scalar version
+// (kernels_scalar.cpp), vector versions written once with Google Highway
+// (kernels_simd.cpp: AVX2, NEON, SVE) and hand-written AVX-512 ones
+// (kernels_avx512.cpp, faster than Highway's there), chosen at run time,
+// same signatures, all double precision throughout.
 //
 // The sweep keeps, per column x, n[x] = N(x, y), the product of a_k over the
 // rectangles covering (x, y), as the row y goes down: at a row where
@@ -15,6 +17,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "pomnet/pom/kernel_target.hpp"
 
 namespace pomnet::pom::detail {
 
@@ -57,9 +61,10 @@ class ColumnBuffer {
 // run.cb >= x0 + 8, so that cb + run.cb - x0 (and the first vector's 7
 // columns before x0) lie in the buffer.
 struct SweepRun {
-  int x0, x1;  // columns [x0, x1)
-  int cb;      // offset of its view prefixes in SweepPlan::cb
-  int step0;   // its first vector step in step_base, step_lanes
+  int x0, x1;        // columns [x0, x1)
+  int cb;            // offset of its view prefixes in SweepPlan::cb
+  int step0;         // its first vector step in step_base, step_lanes
+  int read0, read1;  // the reads of its row's events that lie in it
 };
 // An event's read of its row's prefix sums: its columns [x0, x1), and
 // where its sums go in sum_n, sum_nb.
@@ -70,7 +75,7 @@ struct SumRead {
 struct SweepRow {
   int y;
   int run0, run1;    // its runs
-  int read0, read1;  // its events' reads
+  int read0, read1;  // its events' reads (run by run)
 };
 struct SweepPlan {
   const SweepRow* rows;
@@ -84,6 +89,9 @@ struct SweepPlan {
   // The column prefixes CM_y of the camera's valid-pixel mask, laid out as
   // cb; nullptr when every pixel is valid (CM_y = y).
   const double* cm;
+  // Per step, bit i (1..7) set when lane i's segment follows lane i - 1's
+  // (so segments are consecutive: step_lanes in another form).
+  const std::uint8_t* step_breaks;
 };
 
 // Below kDeepN, products of factors lose N (or never get it back once a
@@ -115,7 +123,9 @@ struct Kernels {
   // prefixes at row y are kept); and p, q are summed along the row from 0 at
   // its first run: ip[x0] = the sum before x0, ip[x + 1] = ip[x] + p, same
   // for iq (written between runs too). Then each of the row's reads:
-  // sum_n[slot] = ip[x1] - ip[x0], sum_nb[slot] = iq[x1] - iq[x0].
+  // sum_n[slot] = ip[x1] - ip[x0], sum_nb[slot] = iq[x1] - iq[x0]. (ip
+  // and iq are the kernel's scratch, W + 32 doubles each with ip + 1 and
+  // iq + 1 64-byte aligned; a kernel may lay them out otherwise.)
   void (*sweep)(const SweepPlan& plan, const ExactN& exact, double* n, double* base, double* basenb, double* ip,
                 double* iq, double* sum_n, double* sum_nb);
   // For k in [0, count): ratio[k] = the cell's log ratio (x0 - x1) (x0 +
@@ -139,7 +149,12 @@ struct Kernels {
 };
 
 const Kernels& scalar_kernels();
-// nullptr when the CPU lacks AVX-512F (or the compiler cannot target it).
-const Kernels* simd_kernels();
+// Highway's kernels of `target` (avx2, neon or sve), or nullptr: `compiled`
+// says whether this build has them (for this architecture), and then
+// nullptr means the CPU lacks the instructions.
+const Kernels* vector_kernels(KernelTarget target, bool& compiled);
+// The hand-written AVX-512 kernels; nullptr when the CPU lacks
+// AVX-512F/DQ/VL (`compiled` as above: false off x86-64).
+const Kernels* avx512_kernels(bool& compiled);
 
 }  // namespace pomnet::pom::detail

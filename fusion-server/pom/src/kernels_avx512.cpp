@@ -1,7 +1,8 @@
-// AVX-512 kernels of the fast solver (the file keeps its historical name).
-// Only functions carrying the target attribute use AVX-512 instructions, so
-// the library stays runnable on any x86-64 (and builds elsewhere);
-// simd_kernels() checks the CPU at run time. Double precision throughout:
+// AVX-512 kernels of the fast solver, hand-written: kept beside the Highway
+// kernels of the other targets (kernels_simd.cpp) because they stay ahead of
+// Highway's AVX-512 build (see there). Only functions carrying the target
+// attribute use AVX-512 instructions, so the library stays runnable on any
+// x86-64 (and builds elsewhere); avx512_kernels() checks the CPU at run time. Double precision throughout:
 // exp and log are polynomials accurate to a few units in the last place.
 #include "kernels.hpp"
 
@@ -300,7 +301,8 @@ POMNET_AVX512 void exp_avx512(const double* v, double* out, int count) {
 
 }  // namespace
 
-const Kernels* simd_kernels() {
+const Kernels* avx512_kernels(bool& compiled) {
+  compiled = true;
   static const Kernels kernels{&sweep_avx512, &log_ratios_avx512, &cell_logs_avx512, &update_absence_avx512,
                                &exp_avx512};
   static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
@@ -312,7 +314,10 @@ const Kernels* simd_kernels() {
 
 #else
 
-const Kernels* simd_kernels() { return nullptr; }
+const Kernels* avx512_kernels(bool& compiled) {
+  compiled = false;
+  return nullptr;
+}
 
 #endif
 

@@ -22,6 +22,82 @@ Result<SolverKind> parse_solver_kind(std::string_view name) {
 }
 
 // ---------------------------------------------------------------------------
+// Kernel targets.
+
+namespace {
+
+// Every target but automatic, in the order automatic prefers them.
+constexpr KernelTarget kPreference[] = {KernelTarget::avx512, KernelTarget::avx2, KernelTarget::sve,
+                                        KernelTarget::neon, KernelTarget::scalar};
+
+// The kernels of `target` (not automatic) on this CPU, or nullptr;
+// `compiled`: whether the build has them.
+const detail::Kernels* find_kernels(KernelTarget target, bool& compiled) {
+  compiled = true;
+  if (target == KernelTarget::scalar) return &detail::scalar_kernels();
+  if (target == KernelTarget::avx512) return detail::avx512_kernels(compiled);
+  return detail::vector_kernels(target, compiled);
+}
+
+// The same, or why not.
+Result<const detail::Kernels*> kernels_of(KernelTarget target) {
+  bool compiled = false;
+  if (const detail::Kernels* k = find_kernels(target, compiled)) return k;
+  return Status::error(std::string("pom solver: kernels ") + kernel_target_name(target) + ": " +
+                       (compiled ? "this CPU lacks the instructions" : "not built for this architecture") +
+                       " (this CPU runs: auto, " + available_kernel_target_names() + ")");
+}
+
+}  // namespace
+
+const char* kernel_target_name(KernelTarget target) {
+  switch (target) {
+    case KernelTarget::automatic: return "auto";
+    case KernelTarget::scalar: return "scalar";
+    case KernelTarget::avx2: return "avx2";
+    case KernelTarget::avx512: return "avx512";
+    case KernelTarget::neon: return "neon";
+    case KernelTarget::sve: return "sve";
+  }
+  return "?";
+}
+
+Result<KernelTarget> parse_kernel_target(std::string_view name) {
+  if (name == "auto") return KernelTarget::automatic;
+  for (KernelTarget t : kPreference) {
+    if (name == kernel_target_name(t)) return t;
+  }
+  return Status::error("unknown kernels '" + std::string(name) +
+                       "' (auto, avx512, avx2, sve, neon or scalar; this CPU runs: auto, " +
+                       available_kernel_target_names() + ")");
+}
+
+std::vector<KernelTarget> available_kernel_targets() {
+  std::vector<KernelTarget> out;
+  for (KernelTarget t : kPreference) {
+    bool compiled = false;
+    if (find_kernels(t, compiled)) out.push_back(t);
+  }
+  return out;
+}
+
+KernelTarget best_kernel_target() { return available_kernel_targets().front(); }
+
+KernelTarget kernel_target_for(const SolverOptions& options) {
+  if (options.kind == SolverKind::naive || !options.allow_simd) return KernelTarget::scalar;
+  return options.kernels == KernelTarget::automatic ? best_kernel_target() : options.kernels;
+}
+
+std::string available_kernel_target_names() {
+  std::string out;
+  for (KernelTarget t : available_kernel_targets()) {
+    if (!out.empty()) out += ", ";
+    out += kernel_target_name(t);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------
 // A small pool: run(n, fn) calls fn(i) for i in [0, n) on the caller and the
 // workers, and returns when every call is done. Nothing allocated per run.
 class Solver::Pool {
@@ -239,10 +315,9 @@ class NaiveSolver final : public Solver {
 // rectangles + W), no per-pixel work and nothing allocated.
 class FastSolver final : public Solver {
  public:
-  FastSolver(Geometry g, Params p, SolverOptions o) : Solver(std::move(g), p, o) {
-    const detail::Kernels* simd = options_.allow_simd ? detail::simd_kernels() : nullptr;
-    kernels_ = simd ? simd : &detail::scalar_kernels();
-    simd_ = simd != nullptr;
+  FastSolver(Geometry g, Params p, SolverOptions o, KernelTarget target, const detail::Kernels* kernels)
+      : Solver(std::move(g), p, o), kernels_(kernels) {
+    kernel_target_ = target;
     const auto g_cells = static_cast<std::size_t>(geometry_.nb_cells);
     const int g_cells_int = geometry_.nb_cells;
     signed_log_a_.resize(2 * g_cells);
@@ -291,10 +366,21 @@ class FastSolver final : public Solver {
         for (int x = 0; x < w; ++x) {
           const int before = depth;
           depth += cover[static_cast<std::size_t>(x)];
-          if (before == 0 && depth > 0) cam.runs.push_back(detail::SweepRun{x, w, 0, 0});
+          if (before == 0 && depth > 0) cam.runs.push_back(detail::SweepRun{x, w, 0, 0, 0, 0});
           if (before > 0 && depth == 0) cam.runs.back().x1 = x;
         }
         row.run1 = static_cast<int>(cam.runs.size());
+        // One read per event, run by run (an event's columns lie in one run).
+        for (int i = row.run0; i < row.run1; ++i) {
+          detail::SweepRun& run = cam.runs[static_cast<std::size_t>(i)];
+          run.read0 = static_cast<int>(cam.reads.size());
+          for (const Event& e : ev) {
+            if (e.x0 >= run.x0 && e.x1 <= run.x1) {
+              cam.reads.push_back(detail::SumRead{e.sign > 0 ? e.k : g_cells_int + e.k, e.x0, e.x1});
+            }
+          }
+          run.read1 = static_cast<int>(cam.reads.size());
+        }
         // Where the row changes log N: each event's log enters at one end of its
         // columns and leaves at the other; between two consecutive distinct
         // break columns the change is one constant (a segment).
@@ -338,8 +424,15 @@ class FastSolver final : public Solver {
             for (int lane = 0; lane < 8; ++lane) {
               lanes |= static_cast<std::uint64_t>(lane_seg[static_cast<std::size_t>(lane)] - step_base) << (8 * lane);
             }
+            std::uint8_t lane_breaks = 0;
+            for (int lane = 1; lane < 8; ++lane) {
+              if (lane_seg[static_cast<std::size_t>(lane)] != lane_seg[static_cast<std::size_t>(lane) - 1]) {
+                lane_breaks = static_cast<std::uint8_t>(lane_breaks | (1u << lane));
+              }
+            }
             cam.step_base.push_back(step_base);
             cam.step_lanes.push_back(lanes);
+            cam.step_breaks.push_back(lane_breaks);
           }
         }
         cam.rows.push_back(row);
@@ -357,12 +450,9 @@ class FastSolver final : public Solver {
       }
       for (auto* v : {&cam.n, &cam.base, &cam.basenb}) v->assign(cols, 0.0);
       // The prefixes are written at x + 1.
-      cam.ip.assign(cols, 0.0, 1);
-      cam.iq.assign(cols, 0.0, 1);
-      // What the iterations read of the events, breaks and segments.
-      for (const Event& e : events) {
-        cam.reads.push_back(detail::SumRead{e.sign > 0 ? e.k : g_cells_int + e.k, e.x0, e.x1});
-      }
+      cam.ip.assign(cols + 16, 0.0, 1);
+      cam.iq.assign(cols + 16, 0.0, 1);
+      // What the iterations read of the breaks and segments.
       cam.segments = static_cast<int>(segs.size());
       // kChains parts of whole rows, about equal in breaks.
       auto& parts = cam.break_parts;
@@ -448,6 +538,7 @@ class FastSolver final : public Solver {
     int break_parts_common = 0;    // ... shortest length
     std::vector<int> step_base;               // per vector step of the runs: see detail::SweepPlan
     std::vector<std::uint64_t> step_lanes;
+    std::vector<std::uint8_t> step_breaks;
     detail::ColumnBuffer seg_factor;          // per iteration: each segment's change of log N, then its exp
     std::vector<int> column_start;            // column x's rectangles: column_rects[column_start[x] ...
     std::vector<ColumnRect> column_rects;     // ... column_start[x + 1])
@@ -464,8 +555,6 @@ class FastSolver final : public Solver {
     // differences (0 where k is not visible).
     std::vector<double> sum_n, sum_nb;
   };
-
-  bool simd_active() const override { return simd_; }
 
   void begin_frame(int camera, const float* view) override {
     Camera& cam = cams_[static_cast<std::size_t>(camera)];
@@ -548,7 +637,8 @@ class FastSolver final : public Solver {
                                  cam.runs.data(),       cam.reads.data(),
                                  cam.step_base.data(),  cam.step_lanes.data(),
                                  cam.seg_factor.data(), cam.cb.data(),
-                                 cam.cm_last.empty() ? nullptr : cam.cm.data()};
+                                 cam.cm_last.empty() ? nullptr : cam.cm.data(),
+                                 cam.step_breaks.data()};
     kern.sweep(plan, exact, n, base, basenb, cam.ip.data(), cam.iq.data(), sum_n, sum_nb);
     // Whole-image sums: the column prefixes at y = H.
     const double* cbl = cam.cb_last.data();
@@ -615,7 +705,6 @@ class FastSolver final : public Solver {
   }
 
   const detail::Kernels* kernels_ = nullptr;
-  bool simd_ = false;
   // Per iteration: log a_k (0 for cells above proba_ignored), then -log a_k.
   std::vector<double> signed_log_a_;
   // Per iteration: a_k (1 for cells above proba_ignored), then 1 / a_k.
@@ -647,7 +736,7 @@ Solver::Solver(Geometry geometry, Params params, SolverOptions options)
 
 Solver::~Solver() = default;
 
-bool Solver::uses_simd() const { return simd_active(); }
+bool Solver::uses_simd() const { return kernel_target_ != KernelTarget::scalar; }
 
 double Solver::update_absence(std::span<double> absence, std::span<const double> t) {
   const double s = params_.smoothing;
@@ -730,7 +819,10 @@ Result<std::unique_ptr<Solver>> Solver::create(Geometry geometry, Params params,
   if (options.kind == SolverKind::naive) {
     s.reset(new NaiveSolver(std::move(geometry), params, options));
   } else {
-    s.reset(new FastSolver(std::move(geometry), params, options));
+    const KernelTarget target = kernel_target_for(options);
+    auto kernels = kernels_of(target);
+    if (!kernels) return kernels.status();
+    s.reset(new FastSolver(std::move(geometry), params, options, target, *kernels));
   }
   return s;
 }

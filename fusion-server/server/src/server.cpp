@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <variant>
 
 #include "Detections.h"
@@ -80,8 +81,12 @@ class FusionServer::Room {
                    .partitions = {}},
                   clock) {
     last_arrival_.assign(fusion_->cameras().size(), clock_.now_ns());
+    arrival_ms_.resize(fusion_->cameras().size());
     for (const char* name : {"sets_published", "dropped_queue_full", "publish_failed"})
       status_.counter(name);
+    // The POM kernels the solver runs, in a gauge's name (pomnet doctor shows it).
+    status_.gauge(std::string("pom_kernels.") + pom::kernel_target_name(pom::kernel_target_for(options.fusion.solver)))
+        .set(1);
     status_.set_state("running");
   }
 
@@ -157,7 +162,7 @@ class FusionServer::Room {
       // that latency stays bounded.
       const TimeNs max_wait = std::chrono::nanoseconds(options_.max_wait).count();
       for (auto& result : fusion_->poll(now, max_wait)) publish(result);
-      report_silence(now);
+      report_state(now);
       if (stopping) break;
     }
     for (auto& result : fusion_->flush()) publish(result);  // the sets in hand
@@ -167,15 +172,17 @@ class FusionServer::Room {
     if (const auto* s = std::get_if<pomnet::Silhouette>(&input.sample)) {
       if (fusion_->add_silhouette(from_idl(*s), input.arrival_ns)) {
         const auto& cams = fusion_->cameras();
-        const auto it = std::find(cams.begin(), cams.end(), s->camera());
-        last_arrival_[static_cast<std::size_t>(it - cams.begin())] = input.arrival_ns;
+        const auto c = static_cast<std::size_t>(std::find(cams.begin(), cams.end(), s->camera()) - cams.begin());
+        last_arrival_[c] = input.arrival_ns;
+        arrival_ms_[c].add(static_cast<double>(input.arrival_ns - s->capture_time_ns()) / 1e6);
       }
     } else {
-      fusion_->add_uwb(from_idl(std::get<pomnet::UwbReading>(input.sample)));
+      fusion_->add_uwb(from_idl(std::get<pomnet::UwbReading>(input.sample)), input.arrival_ns);
     }
   }
 
   void publish(const SetResult& result) {
+    const TimeNs publish_start = clock_.now_ns();
     const auto map = to_occupancy_map(id(), fusion_->grid(), result);
     const TimeNs now = clock_.now_ns();
     const auto detections = to_detections(id(), result, now);
@@ -193,10 +200,36 @@ class FusionServer::Room {
     status_.gauge("iterations").set(result.iterations);
     status_.gauge("cameras_used").set(static_cast<double>(result.cameras_used.size()));
     status_.gauge("detections").set(static_cast<double>(result.detections.size()));
+    report_stages(result, publish_start, clock_.now_ns());
   }
 
-  // A camera silent for longer than options_.silence shows in the state.
-  void report_silence(TimeNs now) {
+  // Where capture-to-publish goes, p50 and p99 of each stage over the last
+  // sets: capture to the set's last arrival (edge processing and DDS), the
+  // set's wait (for a missing camera's deadline), queueing for the solver
+  // (waking, earlier sets), the solve, and the writes. Also each camera's own
+  // capture-to-arrival.
+  void report_stages(const SetResult& r, TimeNs publish_start, TimeNs publish_end) {
+    const TimeNs solve_start = publish_start - r.solve_wall_ns;
+    const std::pair<const char*, TimeNs> stages[] = {
+        {"transit", r.last_arrival_ns - r.latest_capture_ns},
+        {"set_wait", r.ready_ns - r.last_arrival_ns},
+        {"queue", solve_start - r.ready_ns},
+        {"solve", r.solve_wall_ns},
+        {"publish", publish_end - publish_start},
+    };
+    for (std::size_t i = 0; i < std::size(stages); ++i) {
+      stage_ms_[i].add(static_cast<double>(stages[i].second) / 1e6);
+      status_.gauge(std::string("stage_ms_p50.") + stages[i].first).set(stage_ms_[i].percentile(0.5));
+      status_.gauge(std::string("stage_ms_p99.") + stages[i].first).set(stage_ms_[i].percentile(0.99));
+    }
+    const auto& cams = fusion_->cameras();
+    for (std::size_t c = 0; c < cams.size(); ++c)
+      status_.gauge("arrival_ms_p99." + cams[c]).set(arrival_ms_[c].percentile(0.99));
+  }
+
+  // A camera silent for longer than options_.silence, and a source whose
+  // clock is off from the room's, show in the state.
+  void report_state(TimeNs now) {
     std::string silent;
     const auto& cams = fusion_->cameras();
     for (std::size_t c = 0; c < cams.size(); ++c) {
@@ -205,10 +238,14 @@ class FusionServer::Room {
       if (age * 1000.0 > static_cast<double>(options_.silence.count()))
         silent += (silent.empty() ? "" : ",") + cams[c];
     }
-    const std::string state = silent.empty() ? "running" : "degraded: silent cameras " + silent;
+    std::string problems = silent.empty() ? "" : "silent cameras " + silent;
+    if (const std::string clocks = fusion_->clock_problems(); !clocks.empty())
+      problems += (problems.empty() ? "clock: " : "; clock: ") + clocks;
+    const std::string state = problems.empty() ? "running" : "degraded: " + problems;
     if (state != last_state_) {
       status_.set_state(state);
-      if (!silent.empty()) status_.add_error("room '" + id() + "': silent cameras " + silent);
+      if (!silent.empty() && last_state_.find("silent cameras " + silent) == std::string::npos)
+        status_.add_error("room '" + id() + "': silent cameras " + silent);
       last_state_ = state;
     }
   }
@@ -224,6 +261,8 @@ class FusionServer::Room {
   std::vector<TimeNs> last_arrival_;
   RecentSamples latency_ms_;
   RecentSamples solve_ms_;
+  RecentSamples stage_ms_[5];            // report_stages' stages, in its order
+  std::vector<RecentSamples> arrival_ms_;  // per camera: capture to arrival
   std::string last_state_ = "running";
 
   std::mutex mutex_;

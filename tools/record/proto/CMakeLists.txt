@@ -6,7 +6,7 @@
 add_library(pomnet_foxglove_proto STATIC)
 set(_fox_out "${CMAKE_CURRENT_BINARY_DIR}/gen")
 file(MAKE_DIRECTORY "${_fox_out}")
-foreach(_p Color CylinderPrimitive Grid KeyValuePair PackedElementField Pose Quaternion SceneEntity
+foreach(_p Color CylinderPrimitive Grid KeyValuePair PackedElementField Pose Quaternion RawImage SceneEntity
         SceneEntityDeletion SceneUpdate TextPrimitive Vector2 Vector3)
   target_sources(pomnet_foxglove_proto PRIVATE foxglove/${_p}.proto)
 endforeach()

@@ -15,6 +15,7 @@
 // Tokens are separated by spaces, tabs or commas; a token may be "quoted".
 // A line whose first token starts with `#` is a comment, and so is the rest of
 // a line after a token starting with `#`. ROOM must come before RECTANGLE.
+// ROOM's cameras x locations is at most 10,000,000 (every rectangle is held).
 // Rectangles not given are "not visible". Every error is reported as
 // "<file>:<line>: <message>".
 

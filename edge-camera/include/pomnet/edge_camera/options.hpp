@@ -1,28 +1,29 @@
 #pragma once
 // The command line of pomnet-edge-camera, parsed into one struct (pure: no
-// DDS; the main turns the DDS fields into dds::ParticipantOptions).
-// kHelpText documents every option and the exit codes.
+// DDS; the main turns the DDS fields into dds::ParticipantOptions), on the
+// common options layer: the option table is the --help text (help_text()),
+// which documents every option, its default and the exit codes.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "pomnet/clock.hpp"
+#include "pomnet/exit_codes.hpp"
 #include "pomnet/edge_camera/pipeline.hpp"
 #include "pomnet/edge_camera/source.hpp"
 #include "pomnet/status.hpp"
 
 namespace pomnet::edge_camera {
 
-// Exit codes of pomnet-edge-camera.
-inline constexpr int kExitOk = 0;          // source ended, --once done, or SIGINT/SIGTERM
-inline constexpr int kExitRuntime = 1;     // failure while running (DDS, debug output)
-inline constexpr int kExitUsage = 2;       // bad command line
-inline constexpr int kExitConfig = 3;      // room file unreadable or invalid, camera not in it
-inline constexpr int kExitSource = 4;      // source cannot be opened
+// Exit codes: pomnet/exit_codes.hpp (kExitOk: source ended, --once done, or
+// SIGINT/SIGTERM; kExitRuntime: DDS, debug output; kExitUsage; kExitConfig:
+// room file unreadable or invalid, camera not in it; kExitSource: the source
+// cannot be opened).
 
 struct AppOptions {
-  bool help = false;
+  bool help = false;                 // --help or --version: print help_output, exit 0
+  std::string help_output;
   std::string room_file;
   std::string camera_id;
   std::string source;                // the --source argument as given
@@ -51,7 +52,8 @@ struct AppOptions {
 // it; --help sets help and skips the checks of required options.
 Result<AppOptions> parse_args(int argc, const char* const* argv);
 
-extern const char* const kHelpText;
+// What --help prints.
+std::string help_text();
 
 // "now", an integer (UTC ns), or seconds with a fraction ("1700000000.5").
 Result<TimeNs> parse_start_time(std::string_view text);

@@ -31,7 +31,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "pomnet/clock.hpp"
@@ -104,6 +106,33 @@ inline LineOptions csv_log_options() { return LineOptions{SixthField::kSigma, 0}
 Parsed parse_packet(std::span<const std::uint8_t> bytes, const PacketOptions& options = {});
 // `line` without its line ending (a trailing CR is tolerated).
 Parsed parse_line(std::string_view line, const LineOptions& options = {});
+
+// Cuts a TCP byte stream into lines, whatever its segmentation: '\n' ends a
+// line (a CR before it stays, parse_line tolerates it). A line longer than
+// `max_line` bytes is reported once as oversize, as soon as it passes the
+// bound, and the rest of it, up to its newline, is discarded; memory stays
+// bounded by max_line. The lines and oversize reports of a stream are the
+// same however it is split into feed() calls (a libFuzzer target checks it).
+class LineFramer {
+ public:
+  static constexpr std::size_t kDefaultMaxLine = 4096;
+  explicit LineFramer(std::size_t max_line = kDefaultMaxLine) : max_line_(max_line) {}
+  // on_line gets each complete line (without its '\n'), valid during the
+  // call; on_oversize is called once per line over the bound.
+  void feed(std::string_view data, const std::function<void(std::string_view)>& on_line,
+            const std::function<void()>& on_oversize);
+  // A new connection: forgets a partial line.
+  void reset() {
+    pending_.clear();
+    discarding_ = false;
+  }
+  std::size_t pending_size() const { return pending_.size(); }
+
+ private:
+  std::size_t max_line_;
+  std::string pending_;
+  bool discarding_ = false;  // inside an oversize line, until its newline
+};
 
 // Encodes a packet (for tests, the bench and simulators).
 struct PacketFields {

@@ -2,7 +2,7 @@
 // A DomainParticipant made from an XML profile, owning its topics.
 //
 // Profile choice, first that applies:
-//   1. --profile FILE [--profile-name NAME]: that file; NAME's participant
+//   1. --profile FILE [--profile-name NAME] (participant_options.hpp): that file; NAME's participant
 //      profile, or the file's is_default_profile participant when no name;
 //   2. the FASTRTPS_DEFAULT_PROFILES_FILE environment variable (Fast DDS's own);
 //   3. Fast DDS built-in defaults (UDPv4 + shared memory, multicast discovery).
@@ -23,28 +23,20 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "pomnet/dds/participant_options.hpp"  // ParticipantOptions
 #include "pomnet/dds/topics.hpp"
 
 namespace pomnet::dds {
 
-struct ParticipantOptions {
-  int domain_id = 0;
-  std::string profile_file;  // XML; empty: environment or built-in defaults
-  std::string profile_name;  // participant profile in profile_file; empty: its default
-  std::string name;          // participant name; empty: the profile's, else "pomnet"
-};
-
-// Parses the DDS options of a main at argv[i]: --profile FILE,
-// --profile-name NAME, --domain N (0..232). Returns how many arguments it
-// consumed (0: not a DDS option). Throws std::invalid_argument on a bad value.
-int parse_participant_option(int argc, char** argv, int i, ParticipantOptions& options);
-// Help text for those options, one line each, two-space indented.
-extern const char* const kParticipantOptionsHelp;
+// What a participant is to discovery. An observer (pomnet doctor) lists every
+// node's endpoints: under a discovery-server profile, where a plain client
+// hears only of the topics it reads or writes, it joins as a super client.
+enum class ParticipantRole { member, observer };
 
 class Participant {
  public:
   // Throws std::runtime_error naming the profile/domain when creation fails.
-  explicit Participant(const ParticipantOptions& options);
+  explicit Participant(const ParticipantOptions& options, ParticipantRole role = ParticipantRole::member);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

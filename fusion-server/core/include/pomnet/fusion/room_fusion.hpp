@@ -29,6 +29,7 @@
 #include "pomnet/clock.hpp"
 #include "pomnet/config/room.hpp"
 #include "pomnet/dds/status_registry.hpp"
+#include "pomnet/clock_watch.hpp"
 #include "pomnet/frame_aligner.hpp"
 #include "pomnet/geometry.hpp"
 #include "pomnet/pom/detections.hpp"
@@ -68,6 +69,12 @@ struct SetResult {
   int iterations = 0;
   bool converged = false;
   TimeNs solve_cpu_ns = 0;  // the solver's CPU time on this set
+  // Where a set's capture-to-publish time goes (the server's stage gauges):
+  // its last frame arrived, it became ready (complete, or the deadline for a
+  // missing camera), and the solve's wall time (POM, detections, tracks).
+  TimeNs last_arrival_ns = 0;
+  TimeNs ready_ns = 0;
+  TimeNs solve_wall_ns = 0;
   std::vector<std::string> cameras_used;
   std::vector<std::string> cameras_missing;
   std::vector<std::string> tags_used;
@@ -80,10 +87,16 @@ struct SetResult {
 // and no rectangle for a cell that is not walkable. The room must be valid.
 Result<pom::Geometry> solver_geometry(const config::Room& room);
 
+// The tracker's parameters from the room's tracking section (its defaults
+// are the tracker's own).
+track::TrackerParams tracker_params(const config::Tracking& tracking);
+
 struct FusionOptions {
   pom::SolverOptions solver;
   // Overrides of the room's fusion parameters (empty: the room's).
   std::optional<bool> uwb_enabled;
+  // Watching (and optionally correcting) each source's clock against the room.
+  align::ClockWatchOptions clock;
 };
 
 class RoomFusion {
@@ -96,8 +109,13 @@ class RoomFusion {
 
   // False when the silhouette is dropped (the reason is counted).
   bool add_silhouette(const SilhouetteIn& silhouette, TimeNs arrival_ns);
-  // False when the reading is not used (the reason is counted).
-  bool add_uwb(align::TagReading reading);
+  // False when the reading is not used (the reason is counted). With its
+  // arrival time, the UWB gateway's clock is watched too.
+  bool add_uwb(align::TagReading reading, std::optional<TimeNs> arrival_ns = std::nullopt);
+
+  // The sources whose clocks are out of tolerance ("cam2 runs 0.250 s ahead of
+  // the room"), "; "-separated; empty when every watched clock agrees.
+  std::string clock_problems() const;
 
   // Solves the frame sets ready at now_ns, oldest first. A live caller
   // passes max_wait: a set that has waited longer than that since it became
@@ -120,12 +138,16 @@ class RoomFusion {
   using Mask = std::vector<std::uint8_t>;
 
   RoomFusion(const config::Room& room, dds::StatusRegistry& status, bool uwb_enabled,
-             std::unique_ptr<pom::Solver> solver);
-  SetResult solve(align::FrameSet<Mask>& set);
+             std::unique_ptr<pom::Solver> solver, align::ClockWatchOptions clock);
+  SetResult solve(align::FrameSet<Mask>& set);  // solve_set, timed
+  SetResult solve_set(align::FrameSet<Mask>& set);
   // The room's detection rule on a probability map.
   Result<std::vector<pom::Detection>> detect(std::span<const double> probability) const;
   void associate_tags(const std::vector<align::TagReading>& readings, SetResult& result) const;
   void drop(const char* reason);
+  // The clock watch's view of one sample: its capture time to use, and the
+  // counters and gauges of its source.
+  TimeNs watch_clock(std::size_t source, TimeNs capture_ns, TimeNs arrival_ns);
 
   config::Room room_;
   dds::StatusRegistry& status_;
@@ -139,6 +161,9 @@ class RoomFusion {
   std::unique_ptr<pom::Solver> solver_;
   align::FrameAligner<Mask> aligner_;
   align::TagWindow tags_;
+  align::ClockWatch clock_watch_;
+  std::size_t uwb_clock_source_;
+  std::vector<bool> clock_reported_;  // per watched source: its problem is in the errors
   std::uint64_t next_set_number_ = 0;
   // Reused frame to frame.
   pom::Solution solution_;

@@ -20,9 +20,10 @@
 //           prefix of the view); at each such row the prefixes are summed
 //           along x so each rectangle reads its two sums in O(1).
 //           O(sum over those rows of their rectangles' column union + cells)
-//           per camera-iteration, no per-pixel work; AVX-512 kernels when the
-//           CPU has them (chosen at run time), scalar otherwise; double
-//           precision throughout.
+//           per camera-iteration, no per-pixel work; vector kernels for the
+//           best target the CPU has (AVX-512, AVX2, SVE, NEON; chosen at run
+//           time, or forced: SolverOptions::kernels), scalar otherwise;
+//           double precision throughout.
 // A Solver object owns every buffer: solve() allocates nothing per iteration
 // (and nothing per frame after the first). Pure: standard library only.
 
@@ -32,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "pomnet/pom/kernel_target.hpp"
 #include "pomnet/pom_rect.hpp"
 #include "pomnet/status.hpp"
 
@@ -124,8 +126,15 @@ Result<SolverKind> parse_solver_kind(std::string_view name);
 struct SolverOptions {
   SolverKind kind = SolverKind::fast;
   int threads = 1;          // cameras solved in parallel on up to this many threads
-  bool allow_simd = true;   // fast: use the AVX-512 kernels when the CPU supports them
+  bool allow_simd = true;   // false: the scalar kernels, whatever `kernels` says (older spelling)
+  // fast: which kernels; a target the build or CPU lacks makes create() fail.
+  KernelTarget kernels = KernelTarget::automatic;
 };
+
+// The kernels create() gives a fast solver with these options (automatic
+// resolved for this CPU; scalar for naive or allow_simd false). create()
+// fails when the build or CPU lacks them.
+KernelTarget kernel_target_for(const SolverOptions& options);
 
 class Solver {
  public:
@@ -143,7 +152,9 @@ class Solver {
   const Geometry& geometry() const { return geometry_; }
   const Params& params() const { return params_; }
   SolverKind kind() const { return options_.kind; }
-  // Whether the fast solver runs its AVX-512 kernels on this CPU.
+  // The kernels the fast solver runs (never automatic; naive: scalar).
+  KernelTarget kernel_target() const { return kernel_target_; }
+  // Whether they are vector kernels (not scalar).
   bool uses_simd() const;
 
  protected:
@@ -161,11 +172,10 @@ class Solver {
   // Step 4 of an iteration with t[k] = log(p_k / (1 - p_k)) + L_k:
   // a_k <- s a_k + (1 - s) / (1 + exp(t[k])); returns max_k |change of a_k|.
   virtual double update_absence(std::span<double> absence, std::span<const double> t);
-  virtual bool simd_active() const { return false; }
-
   Geometry geometry_;
   Params params_;
   SolverOptions options_;
+  KernelTarget kernel_target_ = KernelTarget::scalar;
 
  private:
   class Pool;

@@ -9,11 +9,15 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "pomnet/dds/cdr.hpp"
+#include "pomnet/dds/endpoint.hpp"
+#include "pomnet/dds/partition.hpp"
 #include "pomnet/dds/topics.hpp"
 
 namespace pomnet::record {
@@ -45,6 +49,18 @@ inline std::int64_t sample_time(const pomnet::NodeStatus& s) { return s.time_ns(
 template <typename T>
 std::string sample_room(const T& s) {
   return s.room();
+}
+
+// A reader of T's topic as record (and view) subscribe: room topics in the
+// partitions of `rooms` (pomnet.room.<id>; {"*"}: every room), pomnet/status
+// in the default partition, where every node's heartbeat is; the topic's
+// default QoS. on_sample runs on the DDS listener thread.
+template <typename T>
+std::unique_ptr<dds::ReaderBase> subscribe_topic(dds::Participant& participant, const std::vector<std::string>& rooms,
+                                                 std::function<void(const T&)> on_sample) {
+  dds::ReaderOptions ro;
+  if (dds::TopicTraits<T>::qos != dds::QosClass::kStatus) ro.partitions = dds::partitions_for_rooms(rooms);
+  return std::make_unique<dds::Reader<T>>(participant, ro, std::move(on_sample));
 }
 
 // Sleeps until an absolute deadline: an absolute clock_nanosleep (timer
