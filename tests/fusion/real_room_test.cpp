@@ -337,7 +337,7 @@ TEST(RealRoom, OfflineRawImageMasks) {
   OfflineInput input{dir.path() / "masks", dir.path() / "frames.csv", {}};
   auto run = [&](bool undistorted) {
     dds::StatusRegistry status;
-    auto fusion = RoomFusion::create(room, status, FusionOptions{{}, false});
+    auto fusion = RoomFusion::create(room, status, FusionOptions{{}, false, {}});
     EXPECT_TRUE(fusion.ok());
     input.image_masks_undistorted = undistorted;
     std::ostringstream estimates;
