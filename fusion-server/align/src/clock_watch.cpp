@@ -65,6 +65,11 @@ void ClockWatch::judge(std::size_t source) {
   if (std::llabs(offset - s.correction_ns) > options_.tolerance_ns / 4) s.correction_ns = offset;
 }
 
+bool ClockWatch::misaligned(std::size_t source) const {
+  const auto& s = sources_[source];
+  return s.offset_ns && std::llabs(*s.offset_ns - s.correction_ns) > options_.tolerance_ns;
+}
+
 std::string ClockWatch::describe(std::size_t source) const {
   const auto& s = sources_[source];
   if (!s.offset_ns || !s.out_of_tolerance) return {};

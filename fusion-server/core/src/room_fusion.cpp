@@ -196,7 +196,7 @@ TimeNs RoomFusion::watch_clock(std::size_t source, TimeNs capture_ns, TimeNs arr
     status_.gauge("clock_correction_ms." + c.id).set(static_cast<double>(c.correction_ns) / 1e6);
   // Out of tolerance and not corrected: this sample is mis-aligned by more
   // than the tolerance, and says so.
-  const bool misaligned = std::llabs(*c.offset_ns - c.correction_ns) > clock_watch_.options().tolerance_ns;
+  const bool misaligned = clock_watch_.misaligned(source);
   if (misaligned) status_.counter("frames_clock_out_of_tolerance").inc();
   const bool problem = misaligned || c.correction_refused;
   if (problem && !clock_reported_[source]) {
@@ -214,9 +214,7 @@ TimeNs RoomFusion::watch_clock(std::size_t source, TimeNs capture_ns, TimeNs arr
 std::string RoomFusion::clock_problems() const {
   std::string out;
   for (std::size_t s = 0; s < clock_watch_.sources().size(); ++s) {
-    const auto& c = clock_watch_.sources()[s];
-    if (!c.offset_ns || std::llabs(*c.offset_ns - c.correction_ns) <= clock_watch_.options().tolerance_ns) continue;
-    out += (out.empty() ? "" : "; ") + clock_watch_.describe(s);
+    if (clock_watch_.misaligned(s)) out += (out.empty() ? "" : "; ") + clock_watch_.describe(s);
   }
   return out;
 }

@@ -67,6 +67,10 @@ class ClockWatch {
   const std::vector<SourceClock>& sources() const { return sources_; }
   const ClockWatchOptions& options() const { return options_; }
 
+  // Whether the source's capture times, as observe() returns them (corrected
+  // or not), are more than the tolerance off the room's.
+  bool misaligned(std::size_t source) const;
+
   // "cam2 runs 0.250 s ahead of the room", or "" when in tolerance / unknown.
   std::string describe(std::size_t source) const;
 
