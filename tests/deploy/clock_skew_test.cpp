@@ -117,11 +117,10 @@ RoomRun run_room(double skew_s, const std::vector<std::string>& server_extra) {
 }
 
 std::optional<double> doctor_offset(const std::string& json, const std::string& node) {
-  std::smatch m;
-  const std::regex re("\\{\"node\":\"" + node + "\"[^}]*\"clock_offset_ms\":([-0-9.e+]+),\"clock_warning\":(true|false)");
-  if (!std::regex_search(json, m, re)) return std::nullopt;
-  EXPECT_EQ(m[2] == "true", std::abs(std::stod(m[1])) > 10) << node << ": the warning follows the offset\n" << json;
-  return std::stod(m[1]);
+  const auto c = deploy_test::doctor_clock(json, node);
+  if (!c) return std::nullopt;
+  EXPECT_EQ(c->warning, std::abs(c->offset_ms) > 10) << node << ": the warning follows the offset\n" << json;
+  return c->offset_ms;
 }
 
 // The fusion server's room node in doctor's JSON: its state and one counter.

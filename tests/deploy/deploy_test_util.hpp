@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -133,6 +134,19 @@ inline TakeOver analyse_take_over(const std::vector<SetArrival>& sets, std::int6
   for (std::size_t k = 1; k < times.size(); ++k)
     if (times[k] == times[k - 1]) t.problems.push_back("set time " + std::to_string(times[k]) + " seen twice");
   return t;
+}
+
+// A node's clock offset (ms) and warning flag in `pomnet doctor --json`
+// output; nullopt when the node or its offset is not there.
+struct DoctorClock {
+  double offset_ms = 0;
+  bool warning = false;
+};
+inline std::optional<DoctorClock> doctor_clock(const std::string& json, const std::string& node) {
+  std::smatch m;
+  const std::regex re("\\{\"node\":\"" + node + "\"[^}]*\"clock_offset_ms\":([-0-9.e+]+),\"clock_warning\":(true|false)");
+  if (!std::regex_search(json, m, re)) return std::nullopt;
+  return DoctorClock{std::stod(m[1]), m[2] == "true"};
 }
 
 #ifdef POMNET_FUSION_SERVER

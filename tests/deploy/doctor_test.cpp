@@ -172,11 +172,10 @@ TEST(Doctor, ReportsEachNodesClockOffsetAndWarnsAboutSkewedOnes) {
   const std::string out = doctor.log();
   ASSERT_TRUE(code.has_value()) << out;
   auto offset_of = [&](const std::string& node) -> std::optional<double> {
-    std::smatch m;
-    const std::regex re("\\{\"node\":\"" + node + "\"[^}]*\"clock_offset_ms\":([-0-9.e+]+),\"clock_warning\":(true|false)");
-    if (!std::regex_search(out, m, re)) return std::nullopt;
-    EXPECT_EQ(m[2] == "true", std::abs(std::stod(m[1])) > 10) << node << "\n" << out;
-    return std::stod(m[1]);
+    const auto c = deploy_test::doctor_clock(out, node);
+    if (!c) return std::nullopt;
+    EXPECT_EQ(c->warning, std::abs(c->offset_ms) > 10) << node << "\n" << out;
+    return c->offset_ms;
   };
   const auto a = offset_of("edge-camera/ahead"), b = offset_of("edge-camera/behind"), f = offset_of("fusion-server");
   ASSERT_TRUE(a && b && f) << out;
