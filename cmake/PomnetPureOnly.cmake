@@ -12,20 +12,10 @@ add_subdirectory(fusion-server/align)
 
 if(POMNET_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
-  # As in tests/CMakeLists.txt; a cross build lists and runs the tests through
-  # CMAKE_CROSSCOMPILING_EMULATOR.
-  function(pomnet_test)
-    cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
-    add_executable(${ARG_NAME} ${ARG_SOURCES})
-    target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main pomnet_warnings)
-    target_compile_definitions(${ARG_NAME} PRIVATE
-      POMNET_SHARED_DIR="${POMNET_SHARED_DIR}"
-      POMNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      POMNET_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 300 PROPERTIES TIMEOUT 900)
-  endfunction()
+  # Tests listed and run through CMAKE_CROSSCOMPILING_EMULATOR: more time.
+  set(POMNET_TEST_DISCOVERY_TIMEOUT 300)
+  set(POMNET_TEST_TIMEOUT 900)
+  include(PomnetTest)
   function(pomnet_fuzz_test)  # the fuzzers need the host's clang and libFuzzer: left out
   endfunction()
   add_subdirectory(tests/core)
